@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.18)
+project(biped VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the dynamics are the hot path.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BIPED_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BIPED_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(BIPED_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+
+# Dependencies: Debian packages only, found with find_package (scripts/setup.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+# Version and git commit, stamped into every output file.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE BIPED_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT BIPED_GIT_COMMIT)
+  set(BIPED_GIT_COMMIT "unknown")
+endif()
+configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/biped/version.hpp @ONLY)
+
+set(BIPED_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+# The library: every src/<layer>/*.cpp except the command-line front end.
+file(GLOB BIPED_LIB_SOURCES CONFIGURE_DEPENDS
+  src/model/*.cpp src/plant/*.cpp src/control/*.cpp src/gait/*.cpp
+  src/sweep/*.cpp src/store/*.cpp src/analysis/*.cpp src/config/*.cpp)
+add_library(biped_core STATIC ${BIPED_LIB_SOURCES})
+target_include_directories(biped_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(biped_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(biped_core PUBLIC
+  Eigen3::Eigen
+  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  yaml-cpp ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX fmt::fmt)
+target_compile_options(biped_core PRIVATE ${BIPED_WARNINGS})
+if(BIPED_NATIVE)
+  target_compile_options(biped_core PUBLIC -march=native)
+endif()
+
+file(GLOB BIPED_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(biped ${BIPED_APP_SOURCES})
+target_link_libraries(biped PRIVATE biped_core CLI11::CLI11)
+target_compile_options(biped PRIVATE ${BIPED_WARNINGS})
+
+if(BIPED_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB_RECURSE BIPED_TEST_SOURCES CONFIGURE_DEPENDS tests/*/test_*.cpp)
+  add_executable(biped_tests ${BIPED_TEST_SOURCES})
+  target_link_libraries(biped_tests PRIVATE biped_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(biped_tests PRIVATE
+    BIPED_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BIPED_BINARY="$<TARGET_FILE:biped>")
+  add_dependencies(biped_tests biped)
+  gtest_discover_tests(biped_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
+
+if(BIPED_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB BIPED_BENCH_SOURCES CONFIGURE_DEPENDS tests/bench/bench_*.cpp)
+  if(BIPED_BENCH_SOURCES)
+    add_executable(biped_bench ${BIPED_BENCH_SOURCES})
+    target_link_libraries(biped_bench PRIVATE biped_core benchmark::benchmark benchmark::benchmark_main)
+  endif()
+endif()

@@ -1,0 +1,3 @@
+#include <gtest/gtest.h>
+#include "biped/version.hpp"
+TEST(Build, VersionIsStamped) { EXPECT_STRNE(biped::kVersion, ""); }
