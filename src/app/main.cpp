@@ -1,4 +1,43 @@
-// biped command-line front end (placeholder until the commands land).
+// biped: predictive simulation of human walking (van der Kooij et al., Biol. Cybern. 2003).
+// The driver: parse the subcommand and its flags, dispatch to app/cmd_<name>.cpp.
+#include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
+
+#include "app/commands.hpp"
 #include "biped/version.hpp"
-int main() { std::printf("biped %s (%s)\n", biped::kVersion, biped::kGitCommit); return 0; }
+
+int main(int argc, char** argv) {
+  using namespace biped::app;
+  CLI::App app{"biped: predictive simulation of human walking by model-predictive end-point control"};
+  app.set_version_flag("--version", std::string(biped::kVersion) + " (" + biped::kGitCommit + ")");
+  app.require_subcommand(1);
+
+  ModelArgs model_args;
+  auto* model = app.add_subcommand("model", "Print the body: segments, foot geometry, mass and height");
+  model->add_option("config", model_args.config, "Config YAML (default: the built-in defaults)");
+  model->add_option("--set", model_args.overrides, "Override a config key: --set body.mass=70");
+  model->add_flag("--json", model_args.json, "One JSON object on stdout");
+
+  SimulateArgs sim_args;
+  auto* sim = app.add_subcommand("simulate", "Simulate one run from a config and write HDF5");
+  sim->add_option("config", sim_args.config, "Config YAML")->required();
+  sim->add_option("-o,--output", sim_args.output, "Output HDF5 file (default output/<config>.h5)");
+  sim->add_option("--set", sim_args.overrides, "Override a config key: --set gait.step_length=0.7");
+  sim->add_flag("--json", sim_args.json, "One JSON summary object on stdout");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return (rc == 0) ? kExitOk : kExitBadInput;
+  }
+  try {
+    if (*model) return run_model(model_args);
+    if (*sim) return run_simulate(sim_args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "biped: internal error: %s\n", e.what());
+    return kExitRunFailed;
+  }
+  return kExitBadInput;
+}

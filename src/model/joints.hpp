@@ -1,0 +1,79 @@
+#pragma once
+// Passive joint structures (Sect. 2.1; App. C, Table C1).
+//
+// Each joint carries a linear spring and damper about the neutral standing posture
+// (Table C1: hip K 5, D 4; knee K 35, D 3; ankle K 58, D 1.32; K in N m/rad, D in N m s/rad)
+// plus smooth range-of-motion stops:
+//
+//   M_passive(θ, θ̇) = −K (θ − θ₀) − D θ̇ + k_stop [ r(θ_min − θ) − r(θ − θ_max) ]
+//
+// where r is a C¹ ramp: r(d) = 0 for d ≤ 0, d²/(2δ) for 0 < d < δ, d − δ/2 for d ≥ δ.
+// The stop is exactly zero inside [θ_min, θ_max], a linear spring of k_stop outside, and its
+// corner is smoothed over δ (gait2dc uses 5000 N m/rad; we smooth over 2°).
+//
+// Deviation from the paper: the paper's nonlinear stop characteristics come from Yoon &
+// Mansour (1982) and Mansour & Audu (1986), whose coefficients we do not have; the soft
+// stops above are documented in REFERENCE.md §3. Default ranges (joint angle θ as in
+// types.hpp): hip −30°…120° (flexion +), knee −140°…0° (flexion −, no hyperextension),
+// ankle −35°…30° (dorsiflexion +).
+//
+// Phase-dependent passive properties (Sect. 3.2.3, the knee "locked in stance"): a joint may
+// carry a second spring/damper pair used while its leg is the stance leg; the gait layer
+// tells the plant which leg stands (PlantInput::stance_variant).
+#include <array>
+
+#include "model/types.hpp"
+
+namespace biped::model {
+
+struct SpringDamper {
+  double stiffness_Nm_per_rad = 0.0;
+  double damping_Nms_per_rad = 0.0;
+};
+
+struct JointParams {
+  SpringDamper passive;              // Table C1
+  bool has_stance_variant = false;   // use `stance` while this leg is the stance leg
+  SpringDamper stance;
+  double neutral_rad = 0.0;          // spring rest angle θ₀
+  double min_rad = 0.0;              // range-of-motion stop, lower
+  double max_rad = 0.0;              // range-of-motion stop, upper
+  double stop_stiffness_Nm_per_rad = 5000.0;
+  double stop_smoothing_rad = 0.0349066;  // δ = 2°
+  bool actuated = true;              // false: no active torque (passive joint)
+};
+
+// Table C1 defaults and the ranges above, for every joint of both legs.
+std::array<JointParams, kNumJoints> default_joints();
+
+// C¹ ramp used by the stops.
+template <typename T>
+inline T smooth_ramp(const T& d, double delta) {
+  if (d <= 0.0) return T(0.0);
+  if (d < delta) return d * d / (2.0 * delta);
+  return d - 0.5 * delta;
+}
+
+// Range-of-motion stop moment at joint angle θ (positive in the direction of increasing θ).
+template <typename T>
+inline T stop_moment(const JointParams& j, const T& theta) {
+  return j.stop_stiffness_Nm_per_rad *
+         (smooth_ramp(T(j.min_rad - theta), j.stop_smoothing_rad) -
+          smooth_ramp(T(theta - j.max_rad), j.stop_smoothing_rad));
+}
+
+// Whole passive moment; `stance` selects the stance variant where the joint has one.
+template <typename T>
+inline T passive_moment(const JointParams& j, const T& theta, const T& theta_dot, bool stance,
+                        bool with_damping, bool with_stops) {
+  const SpringDamper& sd = (stance && j.has_stance_variant) ? j.stance : j.passive;
+  T m = -sd.stiffness_Nm_per_rad * (theta - j.neutral_rad);
+  if (with_damping) m -= sd.damping_Nms_per_rad * theta_dot;
+  if (with_stops) m += stop_moment(j, theta);
+  return m;
+}
+
+// Potential energy stored in a joint's spring and stops (for energy checks).
+double passive_energy(const JointParams& j, double theta, bool stance, bool with_stops);
+
+}  // namespace biped::model
