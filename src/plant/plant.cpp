@@ -1,0 +1,286 @@
+// CVODE plant: see plant.hpp for the equations, the root functions and the mode switches.
+// Every SUNDIALS call's return value is checked and reported with the function's name.
+#include "plant/plant.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace biped::plant {
+
+using model::ContactMode;
+using model::kNq;
+using model::kNx;
+
+namespace {
+
+int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* user) {
+  return static_cast<Plant*>(user)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+int root_callback(realtype t, N_Vector y, realtype* g, void* user) {
+  return static_cast<Plant*>(user)->roots(t, N_VGetArrayPointer(y), g);
+}
+
+void error_callback(int code, const char* module, const char* function, char* msg, void* user) {
+  if (code > 0) return;  // warnings
+  static_cast<Plant*>(user)->set_error(std::string(module) + "/" + function + ": " + msg);
+}
+
+void check(int flag, const char* fn) {
+  if (flag < 0) throw std::runtime_error(std::string(fn) + " failed with flag " + std::to_string(flag));
+}
+
+constexpr int kNumRoots = 2 * model::kNumContacts;
+
+}  // namespace
+
+// RAII owner of every SUNDIALS handle of one plant.
+struct Plant::Sundials {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  void* cvode = nullptr;
+
+  Sundials() {
+    check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
+    y = N_VNew_Serial(kNx, ctx);
+    if (!y) throw std::runtime_error("N_VNew_Serial failed");
+    N_VConst(0.0, y);
+    A = SUNDenseMatrix(kNx, kNx, ctx);
+    if (!A) throw std::runtime_error("SUNDenseMatrix failed");
+    LS = SUNLinSol_Dense(y, A, ctx);
+    if (!LS) throw std::runtime_error("SUNLinSol_Dense failed");
+    cvode = CVodeCreate(CV_BDF, ctx);
+    if (!cvode) throw std::runtime_error("CVodeCreate failed");
+  }
+  ~Sundials() {
+    if (cvode) CVodeFree(&cvode);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+  Sundials(const Sundials&) = delete;
+  Sundials& operator=(const Sundials&) = delete;
+};
+
+Plant::Plant(const model::Model& model, const IntegratorSettings& settings)
+    : model_(model), settings_(settings), sun_(std::make_unique<Sundials>()) {
+  void* cv = sun_->cvode;
+  check(CVodeInit(cv, rhs_callback, 0.0, sun_->y), "CVodeInit");
+  check(CVodeSetUserData(cv, this), "CVodeSetUserData");
+  check(CVodeSetErrHandlerFn(cv, error_callback, this), "CVodeSetErrHandlerFn");
+  check(CVodeSStolerances(cv, settings_.relative_tolerance, settings_.absolute_tolerance), "CVodeSStolerances");
+  check(CVodeSetLinearSolver(cv, sun_->LS, sun_->A), "CVodeSetLinearSolver");
+  check(CVodeSetMaxNumSteps(cv, settings_.max_steps_per_call), "CVodeSetMaxNumSteps");
+  if (settings_.max_step_s > 0.0) check(CVodeSetMaxStep(cv, settings_.max_step_s), "CVodeSetMaxStep");
+  check(CVodeRootInit(cv, kNumRoots, root_callback), "CVodeRootInit");
+  check(CVodeSetNoInactiveRootWarn(cv), "CVodeSetNoInactiveRootWarn");
+}
+
+Plant::~Plant() = default;
+
+int Plant::rhs(double /*t*/, const double* x, double* xdot) {
+  const Eigen::Map<const model::VecQd> q(x);
+  const Eigen::Map<const model::VecQd> qd(x + kNq);
+  const model::VecQd qdd = model::forward_dynamics<double>(model_, q, qd, contact_, *input_);
+  for (int i = 0; i < kNq; ++i) {
+    if (!std::isfinite(qdd[i])) return 1;  // recoverable: CVODE retries with a smaller step
+    xdot[i] = x[kNq + i];
+    xdot[kNq + i] = qdd[i];
+  }
+  return 0;
+}
+
+namespace {
+const model::Vec2d& contact_local(const model::BodyParams& b, int c) {
+  return (c == model::kHeelR || c == model::kHeelL) ? b.foot.heel_local_m : b.foot.ball_local_m;
+}
+
+struct PointState {
+  Eigen::Vector2d p, v;
+  model::ContactForce<double> f;
+};
+
+PointState point_state(const model::Model& m, const model::Kinematics<double>& k, const model::VecQd& qd,
+                       const model::ContactState& cs, int c) {
+  const auto pj = model::point_jacobian(m.body, k, qd, model::kContactSegment[c], contact_local(m.body, c));
+  PointState ps;
+  ps.p = pj.p;
+  ps.v = pj.v;
+  ps.f = model::contact_force(m.contact, m.ground, cs.mode[c], cs.anchor_x[c], cs.anchor_y[c], pj.p.x(),
+                              pj.p.y(), pj.v.x(), pj.v.y());
+  return ps;
+}
+}  // namespace
+
+int Plant::roots(double /*t*/, const double* x, double* g) {
+  const Eigen::Map<const model::VecQd> q(x);
+  const model::VecQd qd = Eigen::Map<const model::VecQd>(x + kNq);
+  if (!model_.contact.enabled) {
+    for (int i = 0; i < kNumRoots; ++i) g[i] = 1.0;
+    return 0;
+  }
+  const auto k = model::kinematics<double>(model_.body, q);
+  for (int c = 0; c < model::kNumContacts; ++c) {
+    const PointState ps = point_state(model_, k, qd, contact_, c);
+    g[2 * c] = ps.f.gap;
+    switch (contact_.mode[c]) {
+      case ContactMode::kAir: g[2 * c + 1] = 1.0; break;
+      case ContactMode::kStick:
+        g[2 * c + 1] = model_.contact.friction * ps.f.normal - std::fabs(ps.f.tangential);
+        break;
+      case ContactMode::kSlideForward: g[2 * c + 1] = ps.f.v_tangential; break;
+      case ContactMode::kSlideBackward: g[2 * c + 1] = -ps.f.v_tangential; break;
+    }
+  }
+  return 0;
+}
+
+AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, double dt_s,
+                             EventBuffer* events) {
+  AdvanceResult res;
+  void* cv = sun_->cvode;
+  input_ = &input;
+  contact_ = state.contact;
+  double* y = N_VGetArrayPointer(sun_->y);
+  for (int i = 0; i < kNx; ++i) y[i] = state.x[i];
+  double t = state.t_s;
+  const double t_end = state.t_s + dt_s;
+  ++stats_.advance_calls;
+
+  auto fail = [&](const std::string& why) {
+    res.status = AdvanceStatus::kFailed;
+    last_error_ = why;
+    for (int i = 0; i < kNx; ++i) state.x[i] = y[i];
+    state.t_s = t;
+    state.contact = contact_;
+    return res;
+  };
+  auto collect = [&]() {
+    long nst = 0, nfe = 0, nje = 0;
+    CVodeGetNumSteps(cv, &nst);
+    CVodeGetNumRhsEvals(cv, &nfe);
+    CVodeGetNumJacEvals(cv, &nje);
+    res.steps += static_cast<int>(nst);
+    res.rhs_evals += static_cast<int>(nfe);
+    stats_.steps += nst;
+    stats_.rhs_evals += nfe;
+    stats_.jac_evals += nje;
+  };
+  auto restart = [&](double t0) -> bool {
+    int dirs[kNumRoots];
+    for (int c = 0; c < model::kNumContacts; ++c) {
+      dirs[2 * c] = (contact_.mode[c] == ContactMode::kAir) ? -1 : +1;
+      dirs[2 * c + 1] = -1;
+    }
+    return CVodeReInit(cv, t0, sun_->y) >= 0 && CVodeSetRootDirection(cv, dirs) >= 0 &&
+           CVodeSetStopTime(cv, t_end) >= 0;
+  };
+
+  if (!(dt_s > 0.0)) return res;
+  last_error_.clear();
+  if (!restart(t)) return fail("CVodeReInit failed: " + last_error_);
+
+  int rootsfound[kNumRoots];
+  while (true) {
+    const int flag = CVode(cv, t_end, sun_->y, &t, CV_NORMAL);
+    if (flag == CV_ROOT_RETURN) {
+      collect();
+      check(CVodeGetRootInfo(cv, rootsfound), "CVodeGetRootInfo");
+      const Eigen::Map<const model::VecQd> q(y);
+      const model::VecQd qd = Eigen::Map<const model::VecQd>(y + kNq);
+      const auto k = model::kinematics<double>(model_.body, q);
+      for (int c = 0; c < model::kNumContacts; ++c) {
+        const bool gap_root = rootsfound[2 * c] != 0;
+        const bool mode_root = rootsfound[2 * c + 1] != 0;
+        if (!gap_root && !mode_root) continue;
+        const PointState ps = point_state(model_, k, qd, contact_, c);
+        const ContactMode from = contact_.mode[c];
+        ContactMode to = from;
+        if (gap_root) {
+          if (from == ContactMode::kAir) {
+            const double vt = ps.f.v_tangential;
+            to = vt > 0.0 ? ContactMode::kSlideForward
+                          : (vt < 0.0 ? ContactMode::kSlideBackward : ContactMode::kStick);
+          } else {
+            to = ContactMode::kAir;
+          }
+        } else if (from == ContactMode::kStick) {
+          const double ft = ps.f.tangential;
+          const double vt = ps.f.v_tangential;
+          const double dir = (ft != 0.0) ? -ft : vt;
+          to = dir >= 0.0 ? ContactMode::kSlideForward : ContactMode::kSlideBackward;
+        } else if (from == ContactMode::kSlideForward || from == ContactMode::kSlideBackward) {
+          to = ContactMode::kStick;
+        }
+        if (to == ContactMode::kStick) {
+          contact_.anchor_x[c] = ps.p.x();
+          contact_.anchor_y[c] = ps.p.y();
+        }
+        contact_.mode[c] = to;
+        if (to != from) {
+          ++res.events;
+          ++stats_.events;
+          if (events) events->push({t, c, from, to});
+        }
+      }
+      if (res.events > settings_.max_events_per_call) {
+        return fail("more than " + std::to_string(settings_.max_events_per_call) +
+                    " contact mode switches in one step of " + std::to_string(dt_s) + " s (chattering)");
+      }
+      if (t >= t_end) break;
+      if (!restart(t)) return fail("CVodeReInit failed: " + last_error_);
+      continue;
+    }
+    if (flag == CV_SUCCESS || flag == CV_TSTOP_RETURN) {
+      collect();
+      break;
+    }
+    collect();
+    return fail(last_error_.empty() ? "CVode failed with flag " + std::to_string(flag) : last_error_);
+  }
+  for (int i = 0; i < kNx; ++i) state.x[i] = y[i];
+  state.t_s = t_end;
+  state.contact = contact_;
+  return res;
+}
+
+PlantState make_state(const model::Model& m, const model::VecQd& q, const model::VecQd& qd, double t_s) {
+  PlantState s;
+  s.t_s = t_s;
+  s.x.head<kNq>() = q;
+  s.x.tail<kNq>() = qd;
+  const auto k = model::kinematics<double>(m.body, q);
+  for (int c = 0; c < model::kNumContacts; ++c) {
+    s.contact.mode[c] = ContactMode::kAir;
+    const PointState ps = point_state(m, k, qd, s.contact, c);
+    if (m.contact.enabled && ps.f.gap < 0.0) {
+      s.contact.mode[c] = ContactMode::kStick;
+      s.contact.anchor_x[c] = ps.p.x();
+      s.contact.anchor_y[c] = ps.p.y();
+    }
+  }
+  return s;
+}
+
+model::DynamicsTerms<double> evaluate_terms(const model::Model& m, const PlantState& s,
+                                            const model::PlantInput& in) {
+  model::DynamicsTerms<double> terms;
+  model::MatQd M;
+  model::VecQd f;
+  const model::VecQd q = s.x.head<kNq>();
+  const model::VecQd qd = s.x.tail<kNq>();
+  model::mass_and_forces<double>(m, q, qd, s.contact, in, M, f, &terms);
+  return terms;
+}
+
+}  // namespace biped::plant

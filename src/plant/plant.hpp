@@ -1,0 +1,83 @@
+#pragma once
+// The plant: the nonlinear biped integrated by SUNDIALS CVODE (BDF, dense direct solver),
+// with contact-mode switches found by root functions and the integrator re-initialised at
+// every switch (App. A; DESIGN.md "Integration").
+//
+// Root functions, two per contact point (mode-dependent; nothing switches inside the RHS):
+//   air:    g₀ = gap d                 (↓ through 0: touch-down → slide, or stick if v_t = 0)
+//           g₁ = 1                     (inactive)
+//   stick:  g₀ = gap d                 (↑ through 0: lift-off → air)
+//           g₁ = μF_n − |F_t|          (↓ through 0: friction exceeded → slide, σ = −sign F_t)
+//   slide:  g₀ = gap d                 (↑ through 0: lift-off → air)
+//           g₁ = σ v_t                 (↓ through 0: the point stops → stick, anchor there)
+//
+// advance(state, input, dt) integrates from state.t_s to state.t_s + dt with the input held
+// (zero-order hold) and updates the state in place. It is called many times per controller
+// sample on copies of the state (the free response y* of the QDMC); the CVODE memory is
+// owned by the Plant object and re-initialised on each call, so a Plant is per thread and
+// per run, while the Model it points to is shared and immutable.
+#include <memory>
+#include <string>
+
+#include "model/dynamics.hpp"
+#include "plant/settings.hpp"
+#include "plant/state.hpp"
+
+namespace biped::plant {
+
+enum class AdvanceStatus { kOk = 0, kFailed };
+
+struct AdvanceResult {
+  AdvanceStatus status = AdvanceStatus::kOk;
+  int steps = 0;        // CVODE internal steps taken
+  int rhs_evals = 0;    // right-hand-side evaluations
+  int events = 0;       // mode switches
+};
+
+// Counters accumulated over the Plant's lifetime (for benchmarks and reports).
+struct PlantStats {
+  long advance_calls = 0;
+  long steps = 0;
+  long rhs_evals = 0;
+  long jac_evals = 0;
+  long events = 0;
+};
+
+class Plant {
+ public:
+  Plant(const model::Model& model, const IntegratorSettings& settings);
+  ~Plant();
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+
+  // Integrates the state over dt with the input held. Appends mode switches to `events`
+  // when given. On failure the state is left at the last good point and the message says why.
+  AdvanceResult advance(PlantState& state, const model::PlantInput& input, double dt_s,
+                        EventBuffer* events = nullptr);
+
+  const std::string& last_error() const { return last_error_; }
+  const PlantStats& stats() const { return stats_; }
+  const model::Model& model() const { return model_; }
+
+  // Internal: called by the CVODE callbacks.
+  int rhs(double t, const double* x, double* xdot);
+  int roots(double t, const double* x, double* g);
+  void set_error(const std::string& msg) { last_error_ = msg; }
+
+ private:
+  struct Sundials;  // RAII owner of SUNContext, N_Vector, SUNMatrix, SUNLinearSolver, CVODE memory
+  const model::Model& model_;
+  IntegratorSettings settings_;
+  std::unique_ptr<Sundials> sun_;
+  // what the callbacks read during one advance()
+  const model::PlantInput* input_ = nullptr;
+  model::ContactState contact_;
+  std::string last_error_;
+  PlantStats stats_;
+};
+
+// Quantities at a state that the recorder stores: contact forces, passive joint moments.
+model::DynamicsTerms<double> evaluate_terms(const model::Model& m, const PlantState& s,
+                                            const model::PlantInput& in);
+
+}  // namespace biped::plant
