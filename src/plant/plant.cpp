@@ -146,7 +146,7 @@ int Plant::roots(double /*t*/, const double* x, double* g) {
 }
 
 AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, double dt_s,
-                             EventBuffer* events) {
+                             EventBuffer* events, bool stop_at_event) {
   AdvanceResult res;
   void* cv = sun_->cvode;
   input_ = &input;
@@ -238,6 +238,13 @@ AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, 
                     " contact mode switches in one step of " + std::to_string(dt_s) + " s (chattering)");
       }
       if (t >= t_end) break;
+      if (stop_at_event && res.events > 0) {
+        res.stopped_at_event = true;
+        for (int i = 0; i < kNx; ++i) state.x[i] = y[i];
+        state.t_s = t;
+        state.contact = contact_;
+        return res;
+      }
       if (!restart(t)) return fail("CVodeReInit failed: " + last_error_);
       continue;
     }

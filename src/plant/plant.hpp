@@ -32,6 +32,7 @@ struct AdvanceResult {
   int steps = 0;        // CVODE internal steps taken
   int rhs_evals = 0;    // right-hand-side evaluations
   int events = 0;       // mode switches
+  bool stopped_at_event = false;  // returned early at a mode switch (stop_at_event)
 };
 
 // Counters accumulated over the Plant's lifetime (for benchmarks and reports).
@@ -51,9 +52,11 @@ class Plant {
   Plant& operator=(const Plant&) = delete;
 
   // Integrates the state over dt with the input held. Appends mode switches to `events`
-  // when given. On failure the state is left at the last good point and the message says why.
+  // when given. With stop_at_event the call returns at the first mode switch, the state at
+  // the switch (already in its new mode) and state.t_s the switch time. On failure the state
+  // is left at the last good point and last_error() says why.
   AdvanceResult advance(PlantState& state, const model::PlantInput& input, double dt_s,
-                        EventBuffer* events = nullptr);
+                        EventBuffer* events = nullptr, bool stop_at_event = false);
 
   const std::string& last_error() const { return last_error_; }
   const PlantStats& stats() const { return stats_; }
