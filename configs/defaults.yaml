@@ -1,0 +1,175 @@
+# biped: every config key with its default value.
+#
+# Loading this file gives exactly the built-in defaults (test ConfigDefaults.FileEqualsBuiltIn).
+# Copy it and change what you need; a key you leave out keeps the default below. Loading is
+# strict: an unknown key, a duplicated key, a wrong type or an out-of-range value is an error
+# naming file:line:column and the key. Any key can be overridden on the command line:
+#   biped model my.yaml --set body.mass=70 --set joints.all_knees.stiffness=50
+#
+# Units: SI, except angles, which are in DEGREES here (radians inside the program).
+# Joint angles θ = φ_distal − φ_proximal (src/model/types.hpp): hip θ > 0 is flexion,
+# knee θ < 0 is flexion, ankle θ > 0 is dorsiflexion.
+# `biped model CONFIG` prints the resulting body.
+
+# ---- body (Sect. 2.1) -------------------------------------------------------------------
+# Deviation from the paper: the paper scales the segments to an 80 kg, 1.90 m male with
+# Chandler et al. (1975); we use Winter's table of Dempster's proportions (Winter,
+# Biomechanics and Motor Control of Human Movement, Table 4.1), scaled by mass M and height H
+# (src/model/body.hpp). Segment and foot values given below in `segments` and `foot` then
+# replace the scaled ones, whatever their order in the file.
+body:
+  mass: 80      # kg, > 0 and ≤ 500: body mass M the segments are scaled from (paper: 80)
+  height: 1.9   # m, > 0 and ≤ 3: body height H the segments are scaled from (paper: 1.90)
+  # Segment overrides, applied after scaling. Default: the scaled values, shown here for
+  # 80 kg and 1.90 m (commented out: a copy of this file then still rescales with body.mass
+  # and body.height). thigh, shank and foot apply to both legs. Keys per segment:
+  #   mass (kg, > 0), length (m, > 0: proximal to distal joint; trunk: hip to shoulder; foot:
+  #   ankle to ball), com: [x, y] (m: centre of mass in the segment frame, origin at the
+  #   proximal joint, x forward, y up at φ = 0), inertia (kg m², > 0: about the CoM).
+  segments:
+    # trunk:                  # head-arms-trunk (HAT)
+    #   mass: 54.24           # 0.678 M
+    #   length: 0.5472        # 0.288 H
+    #   com: [0, 0.34255]     # 0.626 × length above the hip
+    #   inertia: 3.99554      # mass × (0.496 × length)²
+    # thigh:
+    #   mass: 8               # 0.100 M
+    #   length: 0.4655        # 0.245 H
+    #   com: [0, -0.20156]    # 0.433 × length below the hip
+    #   inertia: 0.18086      # mass × (0.323 × length)²
+    # shank:
+    #   mass: 3.72            # 0.0465 M
+    #   length: 0.4674        # 0.246 H
+    #   com: [0, -0.20238]    # 0.433 × length below the knee
+    #   inertia: 0.07412      # mass × (0.302 × length)²
+    # foot:
+    #   mass: 1.16            # 0.0145 M
+    #   length: 0.1808        # |ankle → ball|
+    #   com: [0.08094, -0.03705]   # 0.0426 H ahead of, 0.0195 H below the ankle
+    #   inertia: 0.00856      # mass × (0.475 × |ankle → ball|)²
+  # Foot contact geometry, both feet: [x, y] relative to the ankle, foot frame (m, each in
+  # [-1, 1]). Default: scaled from H (gait2d / Winter); commented out for the same reason.
+  foot:
+    # heel: [-0.06308, -0.0741]   # heel contact point: 0.0332 H behind, 0.039 H below the ankle
+    # ball: [0.16492, -0.0741]    # ball (metatarsal head) contact point: 0.0868 H ahead
+    # toe: [0.22496, -0.0741]     # toe tip, drawing only: 0.1184 H ahead
+  # head_top_above_hip: 0.893     # m, > 0: top of the head above the hip (0.470 H; drawing
+  #                               # and the standing height only)
+
+# ---- joints (Sect. 2.1; App. C, Table C1; src/model/joints.hpp) ------------------------------
+# Per joint: a linear spring and damper about the neutral angle (Table C1), smooth (C1)
+# range-of-motion stops, and whether the controller may drive it. Deviation from the paper:
+# its nonlinear stops (Yoon & Mansour 1982; Mansour & Audu 1986) are replaced by soft stops
+# (REFERENCE.md §3).
+#
+# Order of application: the both-sides sections all_hips, all_knees, all_ankles first, then
+# the per-side sections below on top of them, whatever their order in the file. They take
+# the same keys as a joint, e.g.:
+#   all_hips: {damping: 5}
+#   all_knees: {stiffness: 50, stance: {stiffness: 1000}}
+#   all_ankles: {actuated: false}
+#
+# `stance` (optional): a second spring/damper used while this leg is the stance leg
+# (Sect. 3.2.3, the knee "locked in stance"); keys not given in it keep the joint's own;
+# ~ means none. Example: stance: {stiffness: 1000}
+joints:
+  right_hip:
+    actuated: true           # bool: false makes it a passive joint (no active torque)
+    stiffness: 5             # N m/rad, ≥ 0: spring K (Table C1)
+    damping: 4               # N m s/rad, ≥ 0: damper D (Table C1)
+    neutral: 0               # deg, in [-180, 180]: spring rest angle θ₀
+    range: [-30, 120]        # deg, [min, max], min < max: range of motion (flexion +)
+    stop_stiffness: 5000     # N m/rad, ≥ 0: stiffness of the stops (gait2dc)
+    stop_smoothing: 2.0000008571513597  # deg, in (0, 45]: stop corner width δ
+                             # (= 0.0349066 rad, the model's rounding of 2°)
+    stance: ~                # map {stiffness, damping} or ~ (none)
+  right_knee:
+    actuated: true
+    stiffness: 35            # Table C1
+    damping: 3               # Table C1
+    neutral: 0
+    range: [-140, 0]         # flexion −, no hyperextension
+    stop_stiffness: 5000
+    stop_smoothing: 2.0000008571513597
+    stance: ~
+  right_ankle:
+    actuated: true
+    stiffness: 58            # Table C1
+    damping: 1.32            # Table C1
+    neutral: 0
+    range: [-35, 30]         # dorsiflexion +
+    stop_stiffness: 5000
+    stop_smoothing: 2.0000008571513597
+    stance: ~
+  left_hip:
+    actuated: true
+    stiffness: 5
+    damping: 4
+    neutral: 0
+    range: [-30, 120]
+    stop_stiffness: 5000
+    stop_smoothing: 2.0000008571513597
+    stance: ~
+  left_knee:
+    actuated: true
+    stiffness: 35
+    damping: 3
+    neutral: 0
+    range: [-140, 0]
+    stop_stiffness: 5000
+    stop_smoothing: 2.0000008571513597
+    stance: ~
+  left_ankle:
+    actuated: true
+    stiffness: 58
+    damping: 1.32
+    neutral: 0
+    range: [-35, 30]
+    stop_stiffness: 5000
+    stop_smoothing: 2.0000008571513597
+    stance: ~
+
+# ---- foot-floor contact (App. A; constants from App. C; src/model/contact.hpp) --------------
+contact:
+  stiffness_x: 100000        # N/m, ≥ 0: tangential (stick) spring K_gx
+  stiffness_y: 1000000       # N/m, ≥ 0: normal spring K_gy
+  damping_x: 1000            # N s/m, ≥ 0: tangential damper D_gx
+  damping_y: 10000           # N s/m, ≥ 0: normal damper D_gy
+  friction: 0.5              # μ, ≥ 0: Coulomb friction coefficient
+  enabled: true              # bool: false, no ground contact at all (tests, free fall)
+
+# ---- ground --------------------------------------------------------------------------------
+ground:
+  slope: 0                   # r, dimensionless, in [-1, 1]: ground y = r x (0.1 is 5.7° uphill)
+
+# ---- physics -------------------------------------------------------------------------------
+physics:
+  gravity: 9.81              # m/s², in [0, 100]: gravitational acceleration, along −y
+  joint_damping: true        # bool: false, no passive joint damping (energy tests)
+  joint_stops: true          # bool: false, no range-of-motion stops (tests)
+
+# ---- integrator (SUNDIALS CVODE, BDF, dense direct solver; src/plant/settings.hpp) ----------
+integrator:
+  relative_tolerance: 1.0e-06   # in (0, 0.1]
+  absolute_tolerance: 1.0e-08   # in (0, 1]: on q (m, rad) and q̇ (m/s, rad/s)
+  max_step: 0                   # s, ≥ 0: largest internal step; 0 is no limit
+  max_steps_per_call: 20000     # integer ≥ 1: CVODE mxstep per advance()
+  max_events_per_call: 200      # integer ≥ 1: contact mode switches per advance() (chattering)
+
+# ---- simulation ----------------------------------------------------------------------------
+simulation:
+  duration: 1                # s, > 0: simulated time
+  record_rate: 500           # Hz, in (0, 1e6]: trajectory samples stored per second
+
+# ---- initial state (coordinates: src/model/types.hpp) -----------------------------------------
+initial_state:
+  posture: standing          # one of: standing (upright, joints at neutral, feet flat)
+  drop_height: 0             # m, in [0, 2]: soles this high above the floor at the start
+  # q: [hip x, hip y, φ trunk, φ thigh r, φ shank r, φ foot r, φ thigh l, φ shank l, φ foot l]
+  # (m, m, then absolute segment angles from the vertical in deg); replaces the posture.
+  q: ~                       # list of 9, or ~ (use the posture)
+  qdot: [0, 0, 0, 0, 0, 0, 0, 0, 0]   # m/s, m/s, then deg/s × 7; same order as q
+
+# ---- controller (Sect. 2.3) ----------------------------------------------------------------
+controller:
+  type: none                 # one of: none (no active torques: passive dynamics)

@@ -1,0 +1,164 @@
+#pragma once
+// The strict YAML loader: a visitor (see config/binding.hpp) that reads a parsed YAML tree
+// into a config struct. Loading follows the order of the visit function, not the order of
+// the keys in the file; a key absent from the file keeps the struct's value (its default).
+// Every problem throws ConfigError with file:line:column (or the --set argument), the dotted
+// key, the value given and what was expected:
+//   unknown key (with the closest known key when the edit distance is ≤ 2), duplicate key,
+//   wrong type (a string for a number, a map for a list, a list of the wrong length, ...),
+//   out-of-range number, invalid choice, YAML syntax error, missing or unreadable file.
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "config/error.hpp"
+#include "config/schema.hpp"
+#include "model/body.hpp"
+
+namespace biped::config {
+
+// Where the values in a tree came from: a file (positions from the YAML marks) and the
+// --set overrides merged into it (named by their argument).
+struct Origin {
+  struct Override {
+    std::vector<std::string> path;  // dotted key, split
+    std::string arg;                // "key=value" as given
+  };
+  std::string file;  // the path as the user gave it, or a name such as "<defaults>"
+  std::vector<Override> overrides;
+
+  // "--set k=v" when the value at `path` came from an override, else "file:line:col".
+  std::string where(const std::vector<std::string>& path, const YAML::Mark& mark) const;
+};
+
+// A parsed config document: the tree (a map or null) and where it came from.
+struct Document {
+  YAML::Node root;
+  Origin origin;
+};
+
+// Read and parse one YAML document. Throws ConfigError: missing or unreadable file, YAML
+// syntax error (file:line:col), more than one document, a root that is not a map.
+Document parse_yaml_file(const std::string& path);
+Document parse_yaml_text(const std::string& text, const std::string& source_name);
+
+// Merge `--set key=value` overrides into the tree, in order (a later one wins). The value is
+// parsed as YAML; a map value sets each of its keys (so `--set body={mass: 70}` is
+// `--set body.mass=70`), any other value replaces what the file had at that key. Unknown
+// keys and bad values are found when the tree is read, and are named by the argument.
+void apply_overrides(Document& doc, const std::vector<std::string>& overrides);
+
+class YamlReader {
+ public:
+  explicit YamlReader(const Document& doc);
+
+  // Read the root map with fn(*this) and check it for unknown keys.
+  template <class F>
+  void read_root(F&& fn) {
+    open_root();
+    fn(*this);
+    close_section();
+  }
+
+  // ---- the visitor interface (see binding.hpp) ----
+  void field(const char* key, double& x, Unit u, Range r, const char* doc);
+  void field(const char* key, int& x, Range r, const char* doc);
+  void field(const char* key, bool& x, const char* doc);
+  void field(const char* key, model::Vec2d& p, Unit u, Range r, const char* doc);
+  template <std::size_t N>
+  void field(const char* key, std::array<double, N>& xs, const std::array<Unit, N>& units, Range r,
+             const char* doc) {
+    read_list(key, xs.data(), units.data(), N, r, nullptr);
+  }
+  template <std::size_t N>
+  void optional_field(const char* key, bool& given, std::array<double, N>& xs,
+                      const std::array<Unit, N>& units, Range r, const char* doc) {
+    read_list(key, xs.data(), units.data(), N, r, &given);
+  }
+  void interval(const char* key, double& lo, double& hi, Unit u, Range r, const char* doc);
+  template <class E>
+  void choice(const char* key, E& x, const Choices<E>& choices, const char* doc) {
+    std::vector<std::string> names;
+    for (const auto& c : choices) names.emplace_back(c.name);
+    const int i = read_choice(key, names);
+    if (i >= 0) x = choices[static_cast<std::size_t>(i)].value;
+  }
+
+  template <class F>
+  void section_fn(const char* key, const char* doc, F&& fn) {
+    const Opened o = open_section(key);
+    fn(*this);
+    if (o == Opened::kWrongType) fail_not_a_map();
+    close_section();
+  }
+  template <class T>
+  void section(const char* key, T& obj, const char* doc) {
+    section_fn(key, doc, [&](auto& v) { visit(v, obj); });
+  }
+  // One YAML section for two equal structs (a thigh for both legs): loaded into both.
+  template <class T>
+  void shared_section(const char* key, const char* doc, T& first, T& second) {
+    section_fn(key, doc, [&](auto& v) { visit(v, first); visit(v, second); });
+  }
+  // An input-only section that sets two structs (joints.all_hips): loaded into both.
+  template <class T>
+  void broadcast_section(const char* key, const char* doc, T& first, T& second) {
+    shared_section(key, doc, first, second);
+  }
+  // A section whose presence is itself a setting (present = true); null or ~ means absent.
+  template <class F>
+  void optional_section(const char* key, bool& present, const char* doc, F&& fn) {
+    const Opened o = open_section(key);
+    if (o == Opened::kNull) present = false;
+    if (o == Opened::kMap) present = true;
+    if (o == Opened::kMap || o == Opened::kWrongType) fn(*this);
+    if (o == Opened::kWrongType) fail_not_a_map();
+    close_section();
+  }
+  // Runs now, in visit order, while loading only (derived values, e.g. scaling the body).
+  template <class F>
+  void on_load(F&& fn) {
+    fn();
+  }
+
+ private:
+  struct Entry {
+    std::string key;
+    YAML::Node key_node;
+    YAML::Node value;
+  };
+  struct Frame {
+    std::vector<std::string> path;
+    std::vector<Entry> entries;
+    std::vector<std::string> known;  // keys the visit function asked for
+    YAML::Node node;                 // the section's node (probe frames: the offending value)
+    bool probe = false;              // wrong type: only collecting the known keys
+  };
+  enum class Opened { kAbsent, kNull, kMap, kWrongType };
+
+  void open_root();
+  Opened open_section(const char* key);
+  void close_section();
+  [[noreturn]] void fail_not_a_map();
+  const Entry* take(const char* key);
+  void read_list(const char* key, double* xs, const Unit* units, std::size_t n, Range r, bool* given);
+  int read_choice(const char* key, const std::vector<std::string>& names);
+  std::vector<Entry> entries_of(const YAML::Node& map, const std::vector<std::string>& path) const;
+  std::vector<std::string> path_of(const char* key) const;
+  [[noreturn]] void fail(const std::vector<std::string>& path, const YAML::Mark& mark,
+                         const std::string& problem) const;
+  [[noreturn]] void fail_value(const std::vector<std::string>& path, const Entry& e,
+                               const std::string& expected) const;
+
+  YAML::Node root_;
+  Origin origin_;
+  std::vector<Frame> stack_;
+};
+
+// Dotted form of a path: {"joints", "left_knee", "range", "[1]"} → "joints.left_knee.range[1]".
+std::string dotted(const std::vector<std::string>& path);
+
+}  // namespace biped::config
