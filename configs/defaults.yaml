@@ -80,8 +80,7 @@ joints:
     neutral: 0               # deg, in [-180, 180]: spring rest angle θ₀
     range: [-30, 120]        # deg, [min, max], min < max: range of motion (flexion +)
     stop_stiffness: 5000     # N m/rad, ≥ 0: stiffness of the stops (gait2dc)
-    stop_smoothing: 2.0000008571513597  # deg, in (0, 45]: stop corner width δ
-                             # (= 0.0349066 rad, the model's rounding of 2°)
+    stop_smoothing: 2        # deg, in (0, 45]: stop corner width δ
     stance: ~                # map {stiffness, damping} or ~ (none)
   right_knee:
     actuated: true
@@ -90,7 +89,7 @@ joints:
     neutral: 0
     range: [-140, 0]         # flexion −, no hyperextension
     stop_stiffness: 5000
-    stop_smoothing: 2.0000008571513597
+    stop_smoothing: 2
     stance: ~
   right_ankle:
     actuated: true
@@ -99,7 +98,7 @@ joints:
     neutral: 0
     range: [-35, 30]         # dorsiflexion +
     stop_stiffness: 5000
-    stop_smoothing: 2.0000008571513597
+    stop_smoothing: 2
     stance: ~
   left_hip:
     actuated: true
@@ -108,7 +107,7 @@ joints:
     neutral: 0
     range: [-30, 120]
     stop_stiffness: 5000
-    stop_smoothing: 2.0000008571513597
+    stop_smoothing: 2
     stance: ~
   left_knee:
     actuated: true
@@ -117,7 +116,7 @@ joints:
     neutral: 0
     range: [-140, 0]
     stop_stiffness: 5000
-    stop_smoothing: 2.0000008571513597
+    stop_smoothing: 2
     stance: ~
   left_ankle:
     actuated: true
@@ -126,7 +125,7 @@ joints:
     neutral: 0
     range: [-35, 30]
     stop_stiffness: 5000
-    stop_smoothing: 2.0000008571513597
+    stop_smoothing: 2
     stance: ~
 
 # ---- foot-floor contact (App. A; constants from App. C; src/model/contact.hpp) --------------

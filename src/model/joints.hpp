@@ -21,6 +21,7 @@
 // carry a second spring/damper pair used while its leg is the stance leg; the gait layer
 // tells the plant which leg stands (PlantInput::stance_variant).
 #include <array>
+#include <cmath>
 
 #include "model/types.hpp"
 
@@ -39,7 +40,7 @@ struct JointParams {
   double min_rad = 0.0;              // range-of-motion stop, lower
   double max_rad = 0.0;              // range-of-motion stop, upper
   double stop_stiffness_Nm_per_rad = 5000.0;
-  double stop_smoothing_rad = 0.0349066;  // δ = 2°
+  double stop_smoothing_rad = 2.0 * M_PI / 180.0;  // δ = 2°
   bool actuated = true;              // false: no active torque (passive joint)
 };
 
