@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/json.hpp"
 #include "config/error.hpp"
 #include "config/run_config.hpp"
 
@@ -23,75 +24,48 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-// ---- JSON, written by hand: strings escaped, non-finite numbers as null ----
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (c < 0x20) out += fmt::format("\\u{:04x}", c);
-        else out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double x) { return std::isfinite(x) ? fmt::format("{}", x) : "null"; }
-
-std::string json_pair(double a, double b) {
-  return fmt::format("[{}, {}]", json_number(a), json_number(b));
-}
-
-std::string json_bool(bool b) { return b ? "true" : "false"; }
-
 std::string to_json(const config::RunConfig& c) {
   const model::BodyParams& b = c.model.body;
   std::string s = "{\n";
-  s += fmt::format("  \"source\": {},\n", c.source_path.empty() ? "null" : json_string(c.source_path));
-  s += fmt::format("  \"body_mass_kg\": {},\n", json_number(c.body_mass_kg));
-  s += fmt::format("  \"body_height_m\": {},\n", json_number(b.height_m));
-  s += fmt::format("  \"total_mass_kg\": {},\n", json_number(b.total_mass_kg()));
-  s += fmt::format("  \"standing_height_m\": {},\n", json_number(b.standing_height_m()));
-  s += fmt::format("  \"head_top_above_hip_m\": {},\n", json_number(b.head_top_above_hip_m));
+  s += fmt::format("  \"source\": {},\n", c.source_path.empty() ? "null" : json::string(c.source_path));
+  s += fmt::format("  \"body_mass_kg\": {},\n", json::number(c.body_mass_kg));
+  s += fmt::format("  \"body_height_m\": {},\n", json::number(b.height_m));
+  s += fmt::format("  \"total_mass_kg\": {},\n", json::number(b.total_mass_kg()));
+  s += fmt::format("  \"standing_height_m\": {},\n", json::number(b.standing_height_m()));
+  s += fmt::format("  \"head_top_above_hip_m\": {},\n", json::number(b.head_top_above_hip_m));
   s += "  \"segments\": [\n";
   for (int i = 0; i < model::kNumSegments; ++i) {
     const model::SegmentParams& g = b.segment[i];
     s += fmt::format(
         "    {{\"name\": {}, \"mass_kg\": {}, \"length_m\": {}, \"com_local_m\": {}, "
         "\"inertia_kgm2\": {}}}{}\n",
-        json_string(model::kSegmentNames[i]), json_number(g.mass_kg), json_number(g.length_m),
-        json_pair(g.com_local_m.x, g.com_local_m.y), json_number(g.inertia_kgm2),
+        json::string(model::kSegmentNames[i]), json::number(g.mass_kg), json::number(g.length_m),
+        json::pair(g.com_local_m.x, g.com_local_m.y), json::number(g.inertia_kgm2),
         i + 1 < model::kNumSegments ? "," : "");
   }
   s += "  ],\n";
   s += fmt::format("  \"foot\": {{\"heel_local_m\": {}, \"ball_local_m\": {}, \"toe_local_m\": {}}},\n",
-                   json_pair(b.foot.heel_local_m.x, b.foot.heel_local_m.y),
-                   json_pair(b.foot.ball_local_m.x, b.foot.ball_local_m.y),
-                   json_pair(b.foot.toe_local_m.x, b.foot.toe_local_m.y));
+                   json::pair(b.foot.heel_local_m.x, b.foot.heel_local_m.y),
+                   json::pair(b.foot.ball_local_m.x, b.foot.ball_local_m.y),
+                   json::pair(b.foot.toe_local_m.x, b.foot.toe_local_m.y));
   s += "  \"joints\": [\n";
   for (int i = 0; i < model::kNumJoints; ++i) {
     const model::JointParams& j = c.model.joints[i];
     const std::string stance =
         j.has_stance_variant
             ? fmt::format("{{\"stiffness_Nm_per_rad\": {}, \"damping_Nms_per_rad\": {}}}",
-                          json_number(j.stance.stiffness_Nm_per_rad),
-                          json_number(j.stance.damping_Nms_per_rad))
+                          json::number(j.stance.stiffness_Nm_per_rad),
+                          json::number(j.stance.damping_Nms_per_rad))
             : "null";
     s += fmt::format(
         "    {{\"name\": {}, \"actuated\": {}, \"stiffness_Nm_per_rad\": {}, "
         "\"damping_Nms_per_rad\": {}, \"neutral_deg\": {}, \"range_deg\": {}, "
         "\"stop_stiffness_Nm_per_rad\": {}, \"stop_smoothing_deg\": {}, \"stance\": {}}}{}\n",
-        json_string(model::kJointNames[i]), json_bool(j.actuated),
-        json_number(j.passive.stiffness_Nm_per_rad), json_number(j.passive.damping_Nms_per_rad),
-        json_number(j.neutral_rad * kRadToDeg),
-        json_pair(j.min_rad * kRadToDeg, j.max_rad * kRadToDeg),
-        json_number(j.stop_stiffness_Nm_per_rad), json_number(j.stop_smoothing_rad * kRadToDeg),
+        json::string(model::kJointNames[i]), json::boolean(j.actuated),
+        json::number(j.passive.stiffness_Nm_per_rad), json::number(j.passive.damping_Nms_per_rad),
+        json::number(j.neutral_rad * kRadToDeg),
+        json::pair(j.min_rad * kRadToDeg, j.max_rad * kRadToDeg),
+        json::number(j.stop_stiffness_Nm_per_rad), json::number(j.stop_smoothing_rad * kRadToDeg),
         stance, i + 1 < model::kNumJoints ? "," : "");
   }
   s += "  ],\n";
@@ -99,11 +73,11 @@ std::string to_json(const config::RunConfig& c) {
   s += fmt::format(
       "  \"contact\": {{\"stiffness_x_N_per_m\": {}, \"stiffness_y_N_per_m\": {}, "
       "\"damping_x_Ns_per_m\": {}, \"damping_y_Ns_per_m\": {}, \"friction\": {}, \"enabled\": {}}},\n",
-      json_number(k.stiffness_x_N_per_m), json_number(k.stiffness_y_N_per_m),
-      json_number(k.damping_x_Ns_per_m), json_number(k.damping_y_Ns_per_m), json_number(k.friction),
-      json_bool(k.enabled));
-  s += fmt::format("  \"ground_slope\": {},\n", json_number(c.model.ground.slope));
-  s += fmt::format("  \"gravity_m_per_s2\": {}\n", json_number(c.model.gravity_m_per_s2));
+      json::number(k.stiffness_x_N_per_m), json::number(k.stiffness_y_N_per_m),
+      json::number(k.damping_x_Ns_per_m), json::number(k.damping_y_Ns_per_m), json::number(k.friction),
+      json::boolean(k.enabled));
+  s += fmt::format("  \"ground_slope\": {},\n", json::number(c.model.ground.slope));
+  s += fmt::format("  \"gravity_m_per_s2\": {}\n", json::number(c.model.gravity_m_per_s2));
   s += "}\n";
   return s;
 }
