@@ -1,0 +1,128 @@
+// One QDMC sample by successive linearization; see successive_qdmc.hpp.
+#include "control/successive_qdmc.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace biped::control {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+}  // namespace
+
+const char* to_string(SampleStatus status) {
+  switch (status) {
+    case SampleStatus::Ok: return "ok";
+    case SampleStatus::QpNotSolved: return "qp_not_solved";
+    case SampleStatus::AdvanceFailed: return "advance_failed";
+    case SampleStatus::DiscretizeFailed: return "discretize_failed";
+    case SampleStatus::InvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+SuccessiveQdmc::SuccessiveQdmc(ControlledPlant& plant, int P_max, QdmcSettings settings)
+    : plant_(plant), P_max_(P_max),
+      solver_(plant.num_inputs(), plant.num_outputs(), P_max, std::move(settings)),
+      zoh_(plant.num_states(), plant.num_inputs()) {
+  const int nx = plant.num_states(), nu = plant.num_inputs(), ny = plant.num_outputs();
+  if (nx < 1)
+    throw std::invalid_argument("SuccessiveQdmc: plant has nx = " + std::to_string(nx) +
+                                " states; must be ≥ 1");
+  A_c_.setZero(nx, nx);
+  B_c_.setZero(nx, nu);
+  C_.setZero(ny, nx);
+  Phi_.setZero(nx, nx);
+  Gamma_.setZero(nx, nu);
+  W_.setZero(nx, nu);
+  W_next_.setZero(nx, nu);
+  S_.setZero(ny, nu * P_max);
+  y_free_.setZero(ny, P_max);
+  u_next_.setZero(nu);
+}
+
+SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
+                                  const Eigen::Ref<const Eigen::VectorXd>& u_prev,
+                                  const QdmcObjectives& objectives, double dt_s, int P) {
+  const auto t0 = Clock::now();
+  SampleResult res;
+  const int nu = plant_.num_inputs();
+  res.qdmc.horizon = P;
+  const int Pe = solver_.effective_horizon(P);
+  res.qdmc.effective_horizon = Pe;
+  P_eff_ = 0;
+  if (u_prev.size() != nu || Pe > P_max_ || !(dt_s > 0.0)) {
+    std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
+                  "SuccessiveQdmc::step: u_prev has %d entries (need %d), effective horizon %d "
+                  "(P_max %d), dt = %g s (must be > 0)",
+                  static_cast<int>(u_prev.size()), nu, Pe, P_max_, dt_s);
+    res.status = SampleStatus::InvalidInput;
+    if (u_prev.size() == nu) u_next_ = u_prev;
+    return res;
+  }
+  u_next_ = u_prev;  // until a solved QP says otherwise
+
+  // 1. linearize at the current state and inputs
+  plant_.linearize(state, u_prev, A_c_, B_c_, C_);
+  const auto t1 = Clock::now();
+  res.times.linearize_s = seconds(t0, t1);
+
+  // 2. zero-order hold and unit step responses S_i = C W_i, i = 1..P_eff
+  if (!zoh_.discretize(A_c_, B_c_, dt_s, Phi_, Gamma_) || !C_.allFinite()) {
+    std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
+                  "SuccessiveQdmc::step: discretization failed (NaN or Inf in A_c, B_c or C; "
+                  "dt = %g s)",
+                  dt_s);
+    res.status = SampleStatus::DiscretizeFailed;
+    res.times.total_s = seconds(t0, Clock::now());
+    return res;
+  }
+  step_responses(Phi_, Gamma_, C_, Pe, S_.leftCols(nu * Pe), W_, W_next_);
+  const auto t2 = Clock::now();
+  res.times.step_response_s = seconds(t1, t2);
+
+  // 3. free response y*: the nonlinear plant on a copy of the state, inputs held at u(k−1)
+  if (!scratch_) scratch_ = plant_.clone_state(state);
+  else plant_.copy_state(state, *scratch_);
+  for (int k = 0; k < Pe; ++k) {
+    if (!plant_.advance(*scratch_, u_prev, dt_s)) {
+      std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
+                    "SuccessiveQdmc::step: free response failed at sample %d of %d: %.100s",
+                    k + 1, Pe, plant_.last_error().c_str());
+      res.status = SampleStatus::AdvanceFailed;
+      res.free_response_samples = k;
+      res.times.free_response_s = seconds(t2, Clock::now());
+      res.times.total_s = seconds(t0, Clock::now());
+      return res;
+    }
+    plant_.outputs(*scratch_, y_free_.col(k));
+  }
+  res.free_response_samples = Pe;
+  const auto t3 = Clock::now();
+  res.times.free_response_s = seconds(t2, t3);
+
+  // 4. QP (Eqs. 15–21) and 5. the first move
+  res.qdmc = solver_.solve(objectives, S_.leftCols(nu * Pe), y_free_.leftCols(Pe), u_prev, P);
+  res.times.matrices_s = res.qdmc.matrices_s;
+  res.times.qp_s = res.qdmc.qp_s;
+  P_eff_ = Pe;
+  if (res.qdmc.status == QpStatus::Solved) {
+    res.status = SampleStatus::Ok;
+    u_next_ = solver_.u_next();
+  } else {
+    res.status = res.qdmc.status == QpStatus::InvalidInput && res.qdmc.num_variables == 0
+                     ? SampleStatus::InvalidInput
+                     : SampleStatus::QpNotSolved;
+  }
+  res.times.total_s = seconds(t0, Clock::now());
+  return res;
+}
+
+}  // namespace biped::control

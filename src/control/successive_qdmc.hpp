@@ -1,0 +1,105 @@
+#pragma once
+// One controller sample of QDMC by successive linearization (van der Kooij et al. 2003,
+// Sect. 2.3 and the steps 1–6 of Sect. 2.4 / Fig. 3; Lee 1994; Garcia & Morshedi 1986):
+//
+//   1. linearize the nonlinear plant at the current state x(k) and inputs u(k−1):
+//      ẋ ≈ A_c x + B_c u, y ≈ C x (+ const), C the output Jacobian (ControlledPlant)
+//   2. discretize with a zero-order hold over Δt and form the unit step responses
+//      S_i = C W_i, i = 1..P_eff (discretize.hpp)
+//   3. free response y*: copy the state and advance the NONLINEAR plant P_eff samples with
+//      the inputs held at u(k−1), recording the outputs after each sample (Sect. 2.4 step 3)
+//   4. build and solve the QP (qdmc.hpp: H, g, constraints, Eqs. 15–21)
+//   5. u(k) = u(k−1) + Δu(k): only the first move is applied
+//
+// The prediction is y(k+m) ≈ y*(k+m) + Σ_i S_i Δu(k+m−i) (Eq. 2): nonlinear free response,
+// linear response to the moves about the current state.  P_eff = max(P, P_min) (qdmc.hpp).
+//
+// Failures are statuses, never exceptions, in the per-sample path: a failed plant advance
+// (its message is the plant's last_error()), a failed discretization (NaN/Inf in A_c or B_c),
+// invalid objectives, or a QP status other than Solved.  In every case but Ok, u_next() is
+// u(k−1): the caller decides what to do (e.g. hold the inputs).
+//
+// Memory: the scratch state is cloned on the first call (the warm-up); afterwards a sample
+// allocates nothing in this layer or in QdmcSolver (the plant's advance/linearize may).
+#include <Eigen/Core>
+#include <memory>
+
+#include "control/controlled_plant.hpp"
+#include "control/discretize.hpp"
+#include "control/qdmc.hpp"
+
+namespace biped::control {
+
+enum class SampleStatus {
+  Ok,                // QP solved; u_next() = u(k−1) + Δu(k)
+  QpNotSolved,       // QdmcResult::status says why (infeasible, iteration limit, …)
+  AdvanceFailed,     // the free-response integration failed (plant.last_error())
+  DiscretizeFailed,  // NaN/Inf in the linearization, or bad dt
+  InvalidInput,      // dimensions, horizon or objectives (message says which)
+};
+
+// Stable lower-case name ("ok", "qp_not_solved", "advance_failed", "discretize_failed",
+// "invalid_input").
+const char* to_string(SampleStatus status);
+
+// Wall time of each stage of one sample (std::chrono::steady_clock), in seconds.
+struct SampleTimes {
+  double linearize_s = 0.0;       // ControlledPlant::linearize
+  double step_response_s = 0.0;   // augmented exponential + step-response recursion
+  double free_response_s = 0.0;   // P_eff nonlinear advances on the scratch state
+  double matrices_s = 0.0;        // H, g, constraints (QdmcResult::matrices_s)
+  double qp_s = 0.0;              // QpWorkspace::solve (QdmcResult::qp_s)
+  double total_s = 0.0;           // the whole sample
+};
+
+struct SampleResult {
+  SampleStatus status = SampleStatus::InvalidInput;
+  QdmcResult qdmc;                // QP report, horizon, sizes; qdmc.message on failure
+  SampleTimes times;
+  int free_response_samples = 0;  // samples of y* computed (< P_eff when advance failed)
+};
+
+class SuccessiveQdmc {
+ public:
+  // The plant is referenced, not owned; it must outlive this object.  P_max bounds the
+  // effective horizon.  Throws std::invalid_argument on bad dimensions (construction only).
+  SuccessiveQdmc(ControlledPlant& plant, int P_max, QdmcSettings settings = {});
+
+  // One sample at `state` with the last inputs u_prev = u(k−1), horizon P (samples left in
+  // the phase; ≤ 0 after an overrun) and sample time dt_s.  See the file comment.
+  SampleResult step(const ControlledPlant::State& state,
+                    const Eigen::Ref<const Eigen::VectorXd>& u_prev,
+                    const QdmcObjectives& objectives, double dt_s, int P);
+
+  // ---- results of the last step ----
+  Eigen::Ref<const Eigen::VectorXd> u_next() const { return u_next_; }  // u(k)
+  Eigen::Ref<const Eigen::MatrixXd> free_response() const {  // ny × P_eff, y*
+    return y_free_.leftCols(P_eff_);
+  }
+  Eigen::Ref<const Eigen::MatrixXd> step_response() const {  // ny × (nu·P_eff), S_i
+    return S_.leftCols(plant_.num_inputs() * P_eff_);
+  }
+  Eigen::Ref<const Eigen::MatrixXd> predicted_outputs() const {  // ny × P_eff, y* + AΔu
+    return solver_.predicted_outputs();
+  }
+  const Eigen::MatrixXd& A_c() const { return A_c_; }
+  const Eigen::MatrixXd& B_c() const { return B_c_; }
+  const Eigen::MatrixXd& C() const { return C_; }      // output Jacobian
+  const Eigen::MatrixXd& Phi() const { return Phi_; }
+  const Eigen::MatrixXd& Gamma() const { return Gamma_; }
+  const QdmcSolver& solver() const { return solver_; }
+
+ private:
+  ControlledPlant& plant_;
+  int P_max_;
+  QdmcSolver solver_;
+  ZohDiscretizer zoh_;
+  int P_eff_ = 0;
+  Eigen::MatrixXd A_c_, B_c_, C_, Phi_, Gamma_, W_, W_next_;
+  Eigen::MatrixXd S_;       // ny × (nu·P_max)
+  Eigen::MatrixXd y_free_;  // ny × P_max
+  Eigen::VectorXd u_next_;  // nu
+  std::unique_ptr<ControlledPlant::State> scratch_;  // free-response state (cloned once)
+};
+
+}  // namespace biped::control
