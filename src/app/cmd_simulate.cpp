@@ -1,11 +1,328 @@
-// biped simulate: placeholder until the plant lands.
+// biped simulate CONFIG [-o OUT.h5] [--set key=value ...] [--json]: one run, written to HDF5.
+//
+// The steps (each a block below):
+//   1. load the config strictly, --set overrides on top       (ConfigError → exit 2)
+//   2. open the output file: -o, or output/<config stem>.h5  (cannot create it → exit 2)
+//   3. build the initial state: initial_state.q / qdot when q is given, else the standing
+//      posture with the soles drop_height above the floor; contact modes from the geometry
+//      (plant::make_state: penetrating points stick where they are)
+//   4. stamp the file with what made it (store::write_run_metadata, status "running"), so a
+//      run killed half-way leaves a file that says so
+//   5. run: the controller dispatch (run_controller) picks what drives the plant
+//   6. write /runs/0 (store::write_trajectory), /summary, and the final status
+//   7. print the summary (a short table, or one JSON object with --json)
+//
+// Output file (besides the root attributes of store/metadata.hpp and /runs/0 of
+// store/trajectory.hpp), group /summary, attributes:
+//   status ("completed" | "failed"), message, controller (config's controller.type),
+//   duration_s (requested), t_end_s (reached), cpu_seconds, real_time_factor (simulated
+//   seconds per CPU second; > 1 is faster than real time), samples, events (recorded contact
+//   mode switches), events_dropped, initial_hip_height_m, final_hip_height_m, cvode_steps,
+//   rhs_evals.
+//
+// Exit codes (app/commands.hpp): 0 completed; 1 the run failed numerically (the file is
+// still written, status "failed" with the message) or the file could not be finished;
+// 2 bad input: the config, a flag, or an output path that cannot be created.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
 #include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
+#include "app/json.hpp"
+#include "config/error.hpp"
+#include "config/run_config.hpp"
+#include "model/dynamics.hpp"
+#include "plant/passive_run.hpp"
+#include "plant/recorder.hpp"
+#include "plant/state.hpp"
+#include "store/hdf5.hpp"
+#include "store/metadata.hpp"
+#include "store/trajectory.hpp"
 
 namespace biped::app {
-int run_simulate(const SimulateArgs&) {
-  std::fprintf(stderr, "biped simulate: not implemented yet\n");
-  return kExitRunFailed;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A run's recording beyond this many samples is refused as bad input (≈ 1.5 GB in memory).
+constexpr double kMaxSamples = 1e7;
+
+// What any controller's run hands back to the command: enough to write the file and the
+// summary. Walking runs (the gait layer) add their descriptors here.
+struct RunOutcome {
+  bool failed = false;
+  std::string status;  // "completed", "failed" (walking adds "walked", "fell")
+  std::string message;
+  plant::Trajectory trajectory;
+  double cpu_seconds = 0.0;
+  long cvode_steps = 0;
+  long rhs_evals = 0;
+  long events_dropped = 0;
+};
+
+const char* controller_name(config::ControllerType t) {
+  switch (t) {
+    case config::ControllerType::kNone: return "none";
+  }
+  return "unknown";
 }
+
+// ---- 3. the initial state ----
+
+plant::PlantState initial_state(const config::RunConfig& c) {
+  model::VecQd q, qd;
+  for (int i = 0; i < model::kNq; ++i) qd[i] = c.initial.qdot[i];  // radians already
+  if (c.initial.has_q) {
+    for (int i = 0; i < model::kNq; ++i) q[i] = c.initial.q[i];
+  } else {
+    switch (c.initial.posture) {
+      case config::Posture::kStanding: q = model::standing_posture(c.model, c.initial.drop_height_m); break;
+    }
+  }
+  return plant::make_state(c.model, q, qd, 0.0);
+}
+
+// ---- 5. the controller dispatch ----
+
+RunOutcome from_passive(plant::PassiveRunResult&& r) {
+  RunOutcome o;
+  o.failed = r.status != plant::RunStatus::kCompleted;
+  o.status = plant::to_string(r.status);
+  o.message = std::move(r.message);
+  o.trajectory = std::move(r.trajectory);
+  o.cpu_seconds = r.cpu_seconds;
+  o.cvode_steps = r.stats.steps;
+  o.rhs_evals = r.stats.rhs_evals;
+  o.events_dropped = r.events_dropped;
+  return o;
+}
+
+// THE dispatch point: controller.type selects what drives the plant. A new controller (the
+// QDMC walker, Sect. 2.3) adds its enumerator to config::ControllerType and one case here
+// returning a RunOutcome; the file, the summary and the exit code then follow unchanged.
+RunOutcome run_controller(const config::RunConfig& c, const plant::PlantState& x0) {
+  switch (c.controller.type) {
+    case config::ControllerType::kNone: {
+      plant::PassiveRunSettings s;
+      s.duration_s = c.simulation.duration_s;
+      s.record_rate_Hz = c.simulation.record_rate_Hz;
+      return from_passive(plant::run_passive(c.model, c.integrator, x0, s));
+    }
+  }
+  throw std::logic_error(fmt::format("run_controller: controller.type {} has no driver",
+                                     static_cast<int>(c.controller.type)));
+}
+
+// ---- helpers of 2, 4, 7 ----
+
+// The command line of this process, shell-quoted (Linux: /proc/self/cmdline).
+std::string this_command_line(const SimulateArgs& a) {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::string> args;
+  std::string cur;
+  for (char ch : raw) {
+    if (ch == '\0') { args.push_back(cur); cur.clear(); } else cur += ch;
+  }
+  if (!cur.empty()) args.push_back(cur);
+  if (args.empty()) {  // no /proc: rebuild it from the parsed flags
+    args = {"biped", "simulate", a.config};
+    if (!a.output.empty()) args.insert(args.end(), {"-o", a.output});
+    for (const auto& o : a.overrides) args.insert(args.end(), {"--set", o});
+    if (a.json) args.emplace_back("--json");
+  }
+  std::vector<const char*> argv;
+  for (const auto& s : args) argv.push_back(s.c_str());
+  return store::command_line(static_cast<int>(argv.size()), argv.data());
+}
+
+// Why `path` cannot be created, in words, after HDF5 refused to.
+std::string why_not_writable(const std::string& path, const std::string& store_error) {
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return fmt::format("the directory '{}' does not exist", dir.string());
+  if (!fs::is_directory(dir, ec)) return fmt::format("'{}' is not a directory", dir.string());
+  if (fs::is_directory(p, ec)) return "it is a directory";
+  if (::access(dir.c_str(), W_OK) != 0) return fmt::format("no permission to write in '{}'", dir.string());
+  if (fs::exists(p, ec) && ::access(p.c_str(), W_OK) != 0) return "no permission to overwrite it";
+  return store_error;
+}
+
+double hip_height(const plant::Trajectory& tr, bool last) {
+  if (tr.size() == 0) return std::nan("");
+  return (last ? tr.q.back() : tr.q.front())[model::kHipY];
+}
+
+struct Summary {
+  std::string status, message, controller, output, config;
+  double duration_s = 0, t_end_s = 0, cpu_seconds = 0, real_time_factor = 0;
+  double hip0_m = 0, hip1_m = 0;
+  long samples = 0, events = 0, events_dropped = 0, cvode_steps = 0, rhs_evals = 0;
+};
+
+Summary summarize(const config::RunConfig& c, const RunOutcome& o, const std::string& output) {
+  Summary s;
+  s.status = o.status;
+  s.message = o.message;
+  s.controller = controller_name(c.controller.type);
+  s.output = output;
+  s.config = c.source_path;
+  s.duration_s = c.simulation.duration_s;
+  s.t_end_s = o.trajectory.size() ? o.trajectory.time_s.back() : 0.0;
+  s.cpu_seconds = o.cpu_seconds;
+  s.real_time_factor = o.cpu_seconds > 0 ? s.t_end_s / o.cpu_seconds : std::nan("");
+  s.hip0_m = hip_height(o.trajectory, false);
+  s.hip1_m = hip_height(o.trajectory, true);
+  s.samples = static_cast<long>(o.trajectory.size());
+  s.events = static_cast<long>(o.trajectory.events.size());
+  s.events_dropped = o.events_dropped;
+  s.cvode_steps = o.cvode_steps;
+  s.rhs_evals = o.rhs_evals;
+  return s;
+}
+
+void write_summary(store::File& f, const Summary& s) {
+  store::Group g = f.create_group("summary");
+  g.write_attr_string("description",
+                      "outcome of the run; names carry units (_s seconds, _m metres); "
+                      "real_time_factor = t_end_s / cpu_seconds");
+  g.write_attr_string("status", s.status);
+  g.write_attr_string("message", s.message);
+  g.write_attr_string("controller", s.controller);
+  g.write_attr_double("duration_s", s.duration_s);
+  g.write_attr_double("t_end_s", s.t_end_s);
+  g.write_attr_double("cpu_seconds", s.cpu_seconds);
+  g.write_attr_double("real_time_factor", s.real_time_factor);
+  g.write_attr_int64("samples", s.samples);
+  g.write_attr_int64("events", s.events);
+  g.write_attr_int64("events_dropped", s.events_dropped);
+  g.write_attr_double("initial_hip_height_m", s.hip0_m);
+  g.write_attr_double("final_hip_height_m", s.hip1_m);
+  g.write_attr_int64("cvode_steps", s.cvode_steps);
+  g.write_attr_int64("rhs_evals", s.rhs_evals);
+}
+
+std::string to_json(const Summary& s) {
+  std::string j = "{";
+  j += fmt::format("\"status\": {}, ", json::string(s.status));
+  j += fmt::format("\"message\": {}, ", json::string(s.message));
+  j += fmt::format("\"config\": {}, ", json::string(s.config));
+  j += fmt::format("\"controller\": {}, ", json::string(s.controller));
+  j += fmt::format("\"duration\": {}, ", json::number(s.duration_s));
+  j += fmt::format("\"t_end\": {}, ", json::number(s.t_end_s));
+  j += fmt::format("\"cpu_seconds\": {}, ", json::number(s.cpu_seconds));
+  j += fmt::format("\"real_time_factor\": {}, ", json::number(s.real_time_factor));
+  j += fmt::format("\"samples\": {}, ", json::integer(s.samples));
+  j += fmt::format("\"events\": {}, ", json::integer(s.events));
+  j += fmt::format("\"events_dropped\": {}, ", json::integer(s.events_dropped));
+  j += fmt::format("\"initial_hip_height\": {}, ", json::number(s.hip0_m));
+  j += fmt::format("\"final_hip_height\": {}, ", json::number(s.hip1_m));
+  j += fmt::format("\"cvode_steps\": {}, ", json::integer(s.cvode_steps));
+  j += fmt::format("\"rhs_evals\": {}, ", json::integer(s.rhs_evals));
+  j += fmt::format("\"output\": {}", json::string(s.output));
+  return j + "}\n";
+}
+
+std::string to_table(const Summary& s) {
+  std::string t = fmt::format("biped simulate: {} (controller: {})\n", s.config, s.controller);
+  t += fmt::format("  status          {}\n", s.status);
+  if (!s.message.empty()) t += fmt::format("  message         {}\n", s.message);
+  t += fmt::format("  simulated time  {:.3f} s of {:.3f} s\n", s.t_end_s, s.duration_s);
+  t += fmt::format("  CPU time        {:.3f} s   (real-time factor {:.2f}: simulated s per CPU s)\n",
+                   s.cpu_seconds, s.real_time_factor);
+  t += fmt::format("  CVODE           {} steps, {} RHS evaluations\n", s.cvode_steps, s.rhs_evals);
+  t += fmt::format("  contact events  {}{}\n", s.events,
+                   s.events_dropped ? fmt::format(" (+{} not recorded)", s.events_dropped) : "");
+  t += fmt::format("  hip height      {:.4f} m -> {:.4f} m\n", s.hip0_m, s.hip1_m);
+  t += fmt::format("  output          {} ({} samples)\n", s.output, s.samples);
+  return t;
+}
+
+}  // namespace
+
+int run_simulate(const SimulateArgs& a) {
+  // 1. the config
+  config::RunConfig c;
+  try {
+    c = config::load_run_config(a.config, a.overrides);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitBadInput;
+  }
+  const double samples = c.simulation.duration_s * c.simulation.record_rate_Hz;
+  if (samples > kMaxSamples) {
+    std::fprintf(stderr,
+                 "%s: simulation.duration × simulation.record_rate = %.3g samples; expected at most "
+                 "%.0f (lower the record rate)\n",
+                 a.config.c_str(), samples, kMaxSamples);
+    return kExitBadInput;
+  }
+
+  // 2. the output file
+  std::string output = a.output;
+  if (output.empty()) {
+    output = (fs::path("output") / fs::path(a.config).stem()).string() + ".h5";
+    std::error_code ec;
+    fs::create_directories("output", ec);
+    if (ec) {
+      std::fprintf(stderr, "biped simulate: cannot create the output directory 'output': %s\n",
+                   ec.message().c_str());
+      return kExitBadInput;
+    }
+  }
+  store::File file;
+  try {
+    file = store::File(output, store::FileMode::kCreateTruncate);
+  } catch (const store::StoreError& e) {
+    std::fprintf(stderr, "biped simulate: cannot create the output file '%s': %s\n", output.c_str(),
+                 why_not_writable(output, e.what()).c_str());
+    return kExitBadInput;
+  }
+
+  try {
+    // 3. the initial state
+    const plant::PlantState x0 = initial_state(c);
+
+    // 4. what made the file
+    store::RunMetadata meta;
+    meta.config_yaml = c.resolved_yaml;
+    meta.config_path = c.source_path;
+    meta.command = this_command_line(a);
+    meta.status = "running";
+    store::write_run_metadata(file, meta);
+    file.flush();
+
+    // 5. the run
+    const RunOutcome o = run_controller(c, x0);
+
+    // 6. the results
+    store::Group run = file.create_group("runs/0");
+    store::write_trajectory(run, o.trajectory);
+    const Summary s = summarize(c, o, output);
+    write_summary(file, s);
+    store::write_run_status(file, o.status, o.message);
+    file.close();
+
+    // 7. the summary
+    const std::string text = a.json ? to_json(s) : to_table(s);
+    std::fputs(text.c_str(), stdout);
+    if (o.failed) std::fprintf(stderr, "biped simulate: the run failed: %s\n", o.message.c_str());
+    return o.failed ? kExitRunFailed : kExitOk;
+  } catch (const store::StoreError& e) {
+    std::fprintf(stderr, "biped simulate: writing '%s' failed: %s\n", output.c_str(), e.what());
+    return kExitRunFailed;
+  }
+}
+
 }  // namespace biped::app
