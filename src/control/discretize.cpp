@@ -85,7 +85,9 @@ void MatrixExponential::pade(int m, int n) {
 }
 
 bool MatrixExponential::solve_pade(int n) {
-  // X = (V − U)⁻¹ (V + U): in-place LU with partial pivoting of T = V − U, then n solves.
+  // X = (V − U)⁻¹ (V + U): in-place right-looking LU with partial pivoting of T = V − U
+  // (column-oriented rank-1 updates), the row swaps applied to X as they happen, then the
+  // two triangular solves in place.
   auto U = U_.topLeftCorner(n, n);
   auto V = V_.topLeftCorner(n, n);
   auto T = T_.topLeftCorner(n, n);
@@ -93,35 +95,22 @@ bool MatrixExponential::solve_pade(int n) {
   T = V - U;
   X = V + U;
   for (int k = 0; k < n; ++k) {
-    int p = k;
-    double best = std::abs(T(k, k));
-    for (int i = k + 1; i < n; ++i) {
-      if (std::abs(T(i, k)) > best) {
-        best = std::abs(T(i, k));
-        p = i;
-      }
-    }
+    Eigen::Index p = 0;
+    const double best = T.col(k).tail(n - k).cwiseAbs().maxCoeff(&p);
     if (!(best > 0.0)) return false;  // q_m(A) singular: cannot happen for ‖A‖₁ ≤ θ_m
-    piv_(k) = p;
+    p += k;
+    piv_(k) = static_cast<int>(p);
     if (p != k) {
       T.row(k).swap(T.row(p));
       X.row(k).swap(X.row(p));
     }
-    const double inv = 1.0 / T(k, k);
-    for (int i = k + 1; i < n; ++i) {
-      const double l = T(i, k) * inv;
-      T(i, k) = l;
-      if (l != 0.0) {
-        T.row(i).tail(n - k - 1) -= l * T.row(k).tail(n - k - 1);
-        X.row(i) -= l * X.row(k);
-      }
-    }
+    const int r = n - k - 1;
+    if (r == 0) break;
+    T.col(k).tail(r) /= T(k, k);
+    T.bottomRightCorner(r, r).noalias() -= T.col(k).tail(r) * T.row(k).tail(r);
   }
-  // back substitution with the upper factor (rows of X were permuted and eliminated above)
-  for (int k = n - 1; k >= 0; --k) {
-    if (k + 1 < n) X.row(k).noalias() -= T.row(k).tail(n - k - 1) * X.bottomRows(n - k - 1);
-    X.row(k) /= T(k, k);
-  }
+  T.triangularView<Eigen::UnitLower>().solveInPlace(X);
+  T.triangularView<Eigen::Upper>().solveInPlace(X);
   return true;
 }
 

@@ -222,7 +222,6 @@ void QdmcSolver::build_objective_structured(const QdmcObjectives& o,
   const int nu = nu_, nb = nb_, n = n_, Pe = P_eff_;
   const int* j = block_start_.data();
   auto H = H_.topLeftCorner(n, n);
-  H.setZero();
   g_.head(n).setZero();
 
   // continuous outputs: G_i = Γ_c S_i and ε(m) = Γ_c e(m), in the first nc rows
@@ -230,6 +229,7 @@ void QdmcSolver::build_objective_structured(const QdmcObjectives& o,
   for (int r = 0; r < ny_; ++r)
     if (o.outputs[r].kind == OutputKind::Continuous && o.outputs[r].weight > 0.0)
       cont_rows_(nc++) = r;
+  if (nc == 0) H.setZero();  // otherwise the block pairs below write every entry
   if (nc > 0) {
     for (int c = 0; c < nc; ++c) {
       const int r = cont_rows_(c);
@@ -365,40 +365,43 @@ void QdmcSolver::build_constraints(const QdmcObjectives& o,
                                    const Eigen::Ref<const Eigen::VectorXd>& u_prev) {
   const int nu = nu_, nb = nb_, n = n_, Pe = P_eff_;
   const int* j = block_start_.data();
+  const bool moves = settings_.variables == QdmcVariables::Moves;
+  // count the rows (only finite limits make rows), then zero C once, column by column
+  int m_total = 0;
+  for (int r = 0; r < ny_; ++r)
+    for (int k = 0; k < Pe; ++k)
+      m_total += (o.y_max(r, k) < kInf) + (o.y_min(r, k) > -kInf);
+  for (int s = 0; s < nu; ++s)
+    m_total += moves ? nb * ((o.u_max(s) < kInf) + (o.u_min(s) > -kInf))
+                     : (nb - 1) * ((o.du_max(s) < kInf) + (o.du_min(s) > -kInf));
+  C_.topLeftCorner(m_total, n).setZero();
+
   int m = 0;
   // output limits (Eq. 16), in moves:  −A_row Δu ≥ y* − y_max,  A_row Δu ≥ y_min − y*
   for (int r = 0; r < ny_; ++r)
     for (int k = 1; k <= Pe; ++k) {
       const double hi = o.y_max(r, k - 1), lo = o.y_min(r, k - 1);
-      const bool has_hi = hi < kInf, has_lo = lo > -kInf;
-      if (!has_hi && !has_lo) continue;
-      auto w = w_.head(n);
-      w.setZero();
-      for (int b = 0; b < nb && j[b] < k; ++b)
-        for (int s = 0; s < nu; ++s) w(s * nb + b) = S(r, (k - j[b] - 1) * nu + s);
-      if (has_hi) {
-        C_.row(m).head(n) = -w.transpose();
-        c_(m++) = y_free(r, k - 1) - hi;
-      }
-      if (has_lo) {
-        C_.row(m).head(n) = w.transpose();
-        c_(m++) = lo - y_free(r, k - 1);
+      for (int side = 0; side < 2; ++side) {
+        const bool upper = side == 0;
+        if (upper ? !(hi < kInf) : !(lo > -kInf)) continue;
+        const double sign = upper ? -1.0 : 1.0;
+        for (int b = 0; b < nb && j[b] < k; ++b)
+          for (int s = 0; s < nu; ++s) C_(m, s * nb + b) = sign * S(r, (k - j[b] - 1) * nu + s);
+        c_(m++) = upper ? y_free(r, k - 1) - hi : lo - y_free(r, k - 1);
       }
     }
   m_output_rows_ = m;
 
-  if (settings_.variables == QdmcVariables::Moves) {
+  if (moves) {
     // input limits (Eq. 15): u(k−1) + Σ_{b'≤b} Δu_{s,b'} within [u_min, u_max] for every block
     for (int s = 0; s < nu; ++s)
       for (int b = 0; b < nb; ++b) {
         if (o.u_max(s) < kInf) {
-          C_.row(m).head(n).setZero();
-          C_.row(m).segment(s * nb, b + 1).setConstant(-1.0);
+          for (int b2 = 0; b2 <= b; ++b2) C_(m, s * nb + b2) = -1.0;
           c_(m++) = u_prev(s) - o.u_max(s);
         }
         if (o.u_min(s) > -kInf) {
-          C_.row(m).head(n).setZero();
-          C_.row(m).segment(s * nb, b + 1).setConstant(1.0);
+          for (int b2 = 0; b2 <= b; ++b2) C_(m, s * nb + b2) = 1.0;
           c_(m++) = o.u_min(s) - u_prev(s);
         }
       }
@@ -453,13 +456,11 @@ void QdmcSolver::to_absolute(const QdmcObjectives& o,
   for (int s = 0; s < nu; ++s)
     for (int b = 1; b < nb; ++b) {
       if (o.du_max(s) < kInf) {
-        C_.row(m).head(n).setZero();
         C_(m, s * nb + b) = -1.0;
         C_(m, s * nb + b - 1) = 1.0;
         c_(m++) = -o.du_max(s);
       }
       if (o.du_min(s) > -kInf) {
-        C_.row(m).head(n).setZero();
         C_(m, s * nb + b) = 1.0;
         C_(m, s * nb + b - 1) = -1.0;
         c_(m++) = o.du_min(s);

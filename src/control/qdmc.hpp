@@ -23,7 +23,9 @@
 //   limits become simple bounds (cheap in the dual active-set solver), move limits become
 //   2-sparse general rows (the first block's move limit folds into its bound), H_v = DᵀHD,
 //   g_v = Dᵀ(g + H d₀), output rows r ↦ rD with c ↦ c + r·d₀.  The optimum is the same
-//   (an invertible change of variables); torque limits that are often active favour it.
+//   (an invertible change of variables); torque limits that are often active favour it
+//   (bench_qdmc, torque limits active, cold: 2.3 vs 3.3 ms at P = 40, 0.11 vs 0.15 ms
+//   blocked).  Moves stays the default because it is the paper's formulation.
 // * Move blocking (QdmcSettings::block_lengths, empty = the paper's one move per sample):
 //   the horizon's moves are grouped into blocks of the given lengths, counted from the present
 //   sample; the input is held within a block, so there is one move (one variable) per input
@@ -46,9 +48,12 @@
 //   block starts need: O(P² nu² ny) instead of the dense product's O(P³ nu² ny).  Each
 //   end-point output adds the rank-1 term w wᵀ, w = γ_r × (its single row of A).  The dense
 //   path (structured_hessian = false) forms ΓA and (ΓA)ᵀ(ΓA) explicitly (reference and
-//   benchmark; Eigen's GEMM may then allocate).
-// * Warm start from the previous QP's active set whenever n and m equal the previous solve's
-//   (constant within a phase with blocking, or once P ≤ P_min).
+//   benchmark; Eigen's GEMM may then allocate, and goes OpenMP-parallel above ~1e5 flops).
+//   Measured (bench_qdmc, nu = 6, ny = 4, P = 40, one move per sample): 0.18 ms structured
+//   vs 1.3 ms dense for the whole assembly.
+// * Warm start from the previous QP's active set whenever n and m equal the previous solve's.
+//   Unblocked, n = nu·P_eff shrinks every sample until P ≤ P_min; with blocking n changes
+//   only when the horizon end passes a block start, so most samples of a phase warm-start.
 // * A QP status other than Solved is a result, never an exception: u_next() is then u(k−1)
 //   (inputs held) and the raw last iterate stays available in moves().
 //
@@ -95,7 +100,7 @@ struct QdmcObjectives {
   std::vector<OutputObjective> outputs;  // ny: kind and weight γ_r per output
   Eigen::MatrixXd y_ref;                 // ny × P_max: reference y_ref (Eq. 4)
   Eigen::MatrixXd y_min, y_max;          // ny × P_max: output limits (Eq. 16)
-  Eigen::VectorXd move_suppression;      // nu: λ_s ≥ 0 (Eq. 11b), in 1/(input unit)
+  Eigen::VectorXd move_suppression;      // nu: λ_s ≥ 0 (Eq. 11b), in 1/(input unit); default 1
   Eigen::VectorXd u_min, u_max;          // nu: input limits over the horizon (Eq. 15)
   Eigen::VectorXd du_min, du_max;        // nu: limits on each move (Eq. 18)
 
