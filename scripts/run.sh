@@ -4,14 +4,29 @@
 #   bash scripts/run.sh
 #
 # 1. scripts/setup.sh installs biped's Debian dependencies where any is missing (apt; root or
-#    sudo), 2. scripts/build.sh configures and builds Release into build/, 3. the default run:
-#    the passive drop (configs/passive_drop.yaml) written to output/passive_drop.h5, and its
-#    summary printed. Exit code: that of `biped simulate` (0 ok, 1 the run failed, 2 bad input).
+#    sudo); 2. configure Release into build/ (as scripts/build.sh does) and build the biped
+#    executable only — the tests and benchmarks are built by scripts/test.sh — about 2 minutes
+#    from scratch on 2 cores; 3. the default run: the passive drop (configs/passive_drop.yaml)
+#    written to output/passive_drop.h5, its summary printed (well under a second).
+# Exit code: 1 if the build fails, else that of `biped simulate` (0 ok, 1 the run failed,
+# 2 bad input).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# 1 + 2. dependencies and build (build.sh runs setup.sh first)
-bash scripts/build.sh
+# 1. dependencies
+bash scripts/setup.sh
+
+# 2. build
+mkdir -p build
+echo "run: building build/biped (Release; a first build takes a few minutes)"
+if ! cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build/run-configure.log 2>&1; then
+  cat build/run-configure.log
+  exit 1
+fi
+if ! cmake --build build -j"$(nproc)" --target biped > build/run-build.log 2>&1; then
+  tail -n 40 build/run-build.log
+  exit 1
+fi
 
 # 3. the default simulation
 mkdir -p output
