@@ -162,13 +162,71 @@ simulation:
 
 # ---- initial state (coordinates: src/model/types.hpp) -----------------------------------------
 initial_state:
-  posture: standing          # one of: standing (upright, joints at neutral, feet flat)
+  posture: standing          # one of: standing (upright, joints at neutral, feet flat),
+                             # walking (the start of a swing phase, moving forward; see walking)
   drop_height: 0             # m, in [0, 2]: soles this high above the floor at the start
   # q: [hip x, hip y, φ trunk, φ thigh r, φ shank r, φ foot r, φ thigh l, φ shank l, φ foot l]
   # (m, m, then absolute segment angles from the vertical in deg); replaces the posture.
   q: ~                       # list of 9, or ~ (use the posture)
   qdot: [0, 0, 0, 0, 0, 0, 0, 0, 0]   # m/s, m/s, then deg/s × 7; same order as q
+  walking:                   # posture: walking — just after toe-off (gait/initial_posture.hpp)
+    stance_leg: right        # right | left: the foot on the ground at t = 0
+    speed: 1.25              # m/s: hip horizontal velocity
+    stance_leg_angle: 15     # deg: straight stance leg from the vertical, ankle ahead of hip +
+    swing_thigh_angle: -15   # deg: the swing thigh behind the hip
+    swing_knee_flexion: 40   # deg: knee flexed at toe-off (human ~40°)
+    swing_foot_angle: -30    # deg: toe down
+    swing_thigh_rate: 3      # rad/s: the swing thigh already moving forward
+    swing_knee_flexion_rate: 3   # rad/s: the knee still flexing
+    trunk_angle: 0           # deg, forward lean +
+    penetration: 0.0002      # m: stance sole in the ground (about the static load)
 
 # ---- controller (Sect. 2.3) ----------------------------------------------------------------
 controller:
-  type: none                 # one of: none (no active torques: passive dynamics)
+  type: none                 # one of: none (no active torques: passive dynamics),
+                             # qdmc (the QDMC global controller walking the gait)
+  sample_time: 0.01          # s: QDMC sample Δt (not given by the paper)
+  move_suppression:          # λ of Eq. 11b, cost per N m of torque move (not given by the paper;
+    hip: 1                   # see src/gait/gait_spec.hpp and the README for the reasoning)
+    knee: 1
+    ankle: 0.2
+  min_horizon: 3             # samples: the end point is held this far ahead at the phase end
+  torque_limit: 250          # N m: |u| bound on every active torque (Eq. 15); 10000 = none
+  move_limit: 10000          # N m per sample: |Δu| bound (Eq. 18); 10000 = none
+  move_blocks: 0             # 0: one move per sample (the paper); n: blocks 1,1,2,2,4,4,...
+  stance_force_limits: true  # stance feet's normal forces ≥ min_normal_force (Eq. 16)
+  min_normal_force: 0        # N
+  back_heel_force_limit: false   # in double support also limit the back heel
+  push_off_on_ball: true     # double support: linearize with the back heel off the ground
+  relax_swing_leg_at_toe_off: true   # the swing leg's torques restart from zero at toe-off
+  clearance:                 # swing-foot clearance limit (not in Table C2)
+    height: 0.01             # m: heel and ball at least this high ...
+    active_fraction: 0.6     # ... over this first fraction of the planned swing
+  prediction:                # the free response y*'s integrator (as integrator above)
+    relative_tolerance: 1.0e-06
+    absolute_tolerance: 1.0e-08
+    max_step: 0
+    max_steps_per_call: 20000
+    max_events_per_call: 200
+
+# ---- gait (Sect. 2.2, App. B) --------------------------------------------------------------
+# Exactly two of step_length (S), step_time (T), push_off_speed (V_TO) for each leg; the third
+# is reconstructed at the start of every phase. Keys here apply to both legs; right/left
+# override them for one leg (asymmetric gaits).
+gait:
+  step_length: ~             # m
+  step_time: ~               # s
+  push_off_speed: ~          # m/s
+  right:                     # the right leg's step (S, T) and push-off (V_TO)
+    step_length: 0.75
+    step_time: ~
+    push_off_speed: 1.25
+  left:
+    step_length: 0.75
+    step_time: ~
+    push_off_speed: 1.25
+  double_support_time: 0.17  # s (paper: 0.17)
+  trunk_angle: 0             # deg, forward lean +
+  cycles: 10                 # strides to walk
+  swing_knee_flexion_at_contact: 4   # deg: App. B posture at heel contact (Table C2)
+  swing_ankle_at_contact: 0  # deg, dorsiflexion +

@@ -23,6 +23,7 @@
 //   v.optional_field(key, bool& given, std::array<double,N>&, units, Range, doc)
 //                                                                the same, or ~ (given = false)
 //   v.interval(key, double& lo, double& hi, Unit, Range, doc)    [min, max] with min < max
+//   v.optional_number(key, std::optional<double>&, Unit, Range, doc)   a number, or ~ for none
 //   v.choice(key, E&, Choices<E>{{"name", E::kX, "doc"}, ...}, doc)  one of some names
 //   v.section(key, T& obj, doc)                                  a nested map: visit(v, obj)
 //   v.section_fn(key, doc, [&](auto& v) { ... })                 a nested map, fields inline

@@ -26,6 +26,10 @@ void KeyLister::field(const char* key, double& x, Unit u, Range r, const char* d
   add(key, "number", unit_symbol(u), r.describe(), format_number(x, u), doc);
 }
 
+void KeyLister::optional_number(const char* key, std::optional<double>& x, Unit u, Range r, const char* doc) {
+  add(key, "number or ~", unit_symbol(u), r.describe(), x ? format_number(*x, u) : std::string("~"), doc);
+}
+
 void KeyLister::field(const char* key, int& x, Range r, const char* doc) {
   add(key, "integer", "", r.describe(), format_int(x), doc);
 }

@@ -3,6 +3,7 @@
 // type, unit, allowed values, default and doc, for the README table and `--help`-style docs.
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,7 @@ class KeyLister {
     list(key, xs.data(), units.data(), N, r, doc, given);
   }
   void interval(const char* key, double& lo, double& hi, Unit u, Range r, const char* doc);
+  void optional_number(const char* key, std::optional<double>& x, Unit u, Range r, const char* doc);
   template <class E>
   void choice(const char* key, E& x, const Choices<E>& choices, const char* doc) {
     std::vector<std::string> names;

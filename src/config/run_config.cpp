@@ -20,6 +20,19 @@ RunConfig load(Document doc, const std::vector<std::string>& overrides, std::str
     throw ConfigError(doc.origin.file.empty() ? "<config>" : doc.origin.file, "",
                       std::string("YAML error: ") + e.what());
   }
+  // gait: exactly two of step_length, step_time and push_off_speed for each leg (App. B
+  // reconstructs the third)
+  for (int side = 0; side < 2; ++side) {
+    const gait::LegDescriptors& d = c.gait.leg[side];
+    const int given = (d.step_length_m ? 1 : 0) + (d.step_time_s ? 1 : 0) + (d.push_off_speed_m_per_s ? 1 : 0);
+    if (given != 2) {
+      throw ConfigError(doc.origin.file.empty() ? "<config>" : doc.origin.file,
+                        side == 0 ? "gait.right" : "gait.left",
+                        "got " + std::to_string(given) +
+                            " of step_length, step_time, push_off_speed; expected exactly two (the "
+                            "third is reconstructed, App. B; set the unwanted one to ~)");
+    }
+  }
   c.source_path = std::move(source_path);
   c.resolved_yaml = kHeader + run_config_yaml(c);
   return c;

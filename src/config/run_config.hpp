@@ -12,6 +12,7 @@
 
 #include "config/key_list.hpp"
 #include "config/schema.hpp"
+#include "config/gait_sections.hpp"
 #include "config/sections.hpp"
 #include "model/model.hpp"
 #include "plant/settings.hpp"
@@ -23,26 +24,29 @@ struct SimulationSettings {
   double record_rate_Hz = 500.0;  // samples per second stored in the trajectories
 };
 
-enum class Posture { kStanding };
+enum class Posture { kStanding, kWalking };
 
 // The state at t = 0. Coordinates as in model/types.hpp: hip x, hip y, seven absolute
 // segment angles from the vertical.
 struct InitialState {
-  Posture posture = Posture::kStanding;    // standing: the neutral standing posture
+  Posture posture = Posture::kStanding;    // standing: the neutral standing posture;
+                                           // walking: the start of a swing (gait::WalkingStart)
+  gait::WalkingStart walking;              // the walking start's parameters
   double drop_height_m = 0.0;              // soles this high above the floor at the start
   bool has_q = false;                      // true: q below replaces the posture
   std::array<double, model::kNq> q{};      // m, m, rad × 7
   std::array<double, model::kNq> qdot{};   // m/s, m/s, rad/s × 7
 };
 
-enum class ControllerType { kNone };
+enum class ControllerType { kNone, kQdmc };
 
 // The controller's settings. The QDMC controller (Sect. 2.3) adds its type here and its
 // settings as members (sample_time_s, torque_limit_Nm, horizons, weights, ...), each bound
 // in visit(V&, ControllerSettings&) below. Gait settings (Sect. 2.2) get their own struct and
 // section: see "How to add a section" in config/binding.hpp.
 struct ControllerSettings {
-  ControllerType type = ControllerType::kNone;  // none: no active joint torques
+  ControllerType type = ControllerType::kNone;  // none: no active joint torques; qdmc: walking
+  gait::ControllerSpec qdmc;                    // the QDMC global controller's settings
 };
 
 struct RunConfig {
@@ -51,7 +55,8 @@ struct RunConfig {
   SimulationSettings simulation;
   InitialState initial;
   ControllerSettings controller;
-  // [gait, ... go here]
+  gait::GaitSpec gait = gait::basic_gait();  // descriptors and Table C2 objectives
+  gait::LegDescriptors gait_both;             // gait.step_length etc. (both legs), before per-leg keys
   double body_mass_kg = 80.0;  // body.mass: what model.body was scaled from (before overrides)
   std::string source_path;     // the config file as given; "" for the built-in defaults
   std::string resolved_yaml;   // the whole resolved config as YAML, every key (for outputs)
@@ -76,8 +81,11 @@ template <class V>
 void visit(V& v, InitialState& s) {
   v.choice("posture", s.posture,
            Choices<Posture>{{"standing", Posture::kStanding,
-                             "upright, every joint at its neutral angle, both feet flat"}},
+                             "upright, every joint at its neutral angle, both feet flat"},
+                            {"walking", Posture::kWalking,
+                             "the start of a swing phase, moving forward (initial_state.walking)"}},
            "initial posture");
+  v.section("walking", s.walking, "the walking start (posture: walking)");
   v.field("drop_height", s.drop_height_m, Unit::kM, Range::non_negative(2),
           "soles this high above the floor at the start");
   v.optional_field("q", s.has_q, s.q, kQUnits, Range::any(),
@@ -90,9 +98,11 @@ void visit(V& v, InitialState& s) {
 template <class V>
 void visit(V& v, ControllerSettings& s) {
   v.choice("type", s.type,
-           Choices<ControllerType>{{"none", ControllerType::kNone, "no active torques (passive)"}},
+           Choices<ControllerType>{{"none", ControllerType::kNone, "no active torques (passive)"},
+                                   {"qdmc", ControllerType::kQdmc,
+                                    "the QDMC global controller walking the gait (Sects. 2.3, 2.4)"}},
            "controller");
-  // New controller settings: one v.field(...) each, here.
+  visit(v, s.qdmc);
 }
 
 template <class V>
@@ -109,6 +119,8 @@ void visit(V& v, RunConfig& c) {
   v.section("simulation", c.simulation, "duration and recording");
   v.section("initial_state", c.initial, "state at t = 0");
   v.section("controller", c.controller, "joint torque controller (Sect. 2.3)");
+  v.section_fn("gait", "gait descriptors (Sect. 2.2; any two of step_length, step_time, push_off_speed)",
+               [&](auto& v) { visit_gait(v, c.gait, c.gait_both); });
   // New sections: one line here, e.g. v.section("gait", c.gait, "gait descriptors (Sect. 2.2)");
 }
 

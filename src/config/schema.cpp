@@ -25,6 +25,9 @@ const char* unit_symbol(Unit u) {
     case Unit::kNmsPerRad: return "N m s/rad";
     case Unit::kDeg: return "deg";
     case Unit::kDegPerS: return "deg/s";
+    case Unit::kN: return "N";
+    case Unit::kNm: return "N m";
+    case Unit::kRadPerS: return "rad/s";
   }
   return "";
 }

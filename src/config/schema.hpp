@@ -29,6 +29,9 @@ enum class Unit {
   kNmsPerRad,   // N m s/rad
   kDeg,         // deg in YAML, rad in the struct
   kDegPerS,     // deg/s in YAML, rad/s in the struct
+  kN,           // N
+  kNm,          // N m
+  kRadPerS,     // rad/s
 };
 
 const char* unit_symbol(Unit u);  // "kg", "N m/rad", "deg", ...; "" for kNone

@@ -377,6 +377,19 @@ void YamlReader::field(const char* key, double& x, Unit u, Range r, const char*)
   x = y * unit_scale(u);
 }
 
+void YamlReader::optional_number(const char* key, std::optional<double>& x, Unit u, Range r, const char*) {
+  const Entry* e = take(key);
+  if (!e) return;
+  if (e->value.IsNull()) {
+    x.reset();
+    return;
+  }
+  double y = 0.0;
+  if (!parse_number(e->value, y) || !r.contains(y))
+    fail_value(path_of(key), *e, expected_number(u, r) + ", or ~ for none");
+  x = y * unit_scale(u);
+}
+
 void YamlReader::field(const char* key, int& x, Range r, const char*) {
   const Entry* e = take(key);
   if (!e) return;

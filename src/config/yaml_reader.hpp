@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,7 @@ class YamlReader {
     read_list(key, xs.data(), units.data(), N, r, &given);
   }
   void interval(const char* key, double& lo, double& hi, Unit u, Range r, const char* doc);
+  void optional_number(const char* key, std::optional<double>& x, Unit u, Range r, const char* doc);
   template <class E>
   void choice(const char* key, E& x, const Choices<E>& choices, const char* doc) {
     std::vector<std::string> names;

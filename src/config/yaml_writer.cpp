@@ -24,6 +24,10 @@ void YamlWriter::field(const char* key, double& x, Unit u, Range r, const char* 
   put(key, format_number(x, u), doc, unit_symbol(u), r.describe());
 }
 
+void YamlWriter::optional_number(const char* key, std::optional<double>& x, Unit u, Range r, const char* doc) {
+  put(key, x ? format_number(*x, u) : std::string("~"), doc, unit_symbol(u), r.describe() + ", or ~");
+}
+
 void YamlWriter::field(const char* key, int& x, Range r, const char* doc) {
   put(key, format_int(x), doc, "", expected_integer(r));
 }

@@ -6,6 +6,7 @@
 // and allowed values (configs/defaults.yaml is this output).
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,7 @@ class YamlWriter {
     write_list(key, xs.data(), units.data(), N, r, doc, given);
   }
   void interval(const char* key, double& lo, double& hi, Unit u, Range r, const char* doc);
+  void optional_number(const char* key, std::optional<double>& x, Unit u, Range r, const char* doc);
   template <class E>
   void choice(const char* key, E& x, const Choices<E>& choices, const char* doc) {
     std::vector<std::string> names;

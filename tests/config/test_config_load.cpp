@@ -168,7 +168,7 @@ TEST(ConfigDefaults, KeyListHasUnitsDefaultsAndDocs) {
   ASSERT_NE(find("body.segments.thigh.mass"), nullptr);
   ASSERT_NE(find("initial_state.q"), nullptr);
   EXPECT_EQ(find("initial_state.q")->default_value, "~");
-  EXPECT_EQ(find("controller.type")->allowed, "one of: none");
+  EXPECT_EQ(find("controller.type")->allowed, "one of: none, qdmc");
   for (const auto& key : keys) EXPECT_FALSE(key.doc.empty()) << key.key;
   const std::string md = keys_markdown(keys);
   EXPECT_NE(md.find("| `body.mass` | number | kg |"), std::string::npos);

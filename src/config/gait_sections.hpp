@@ -1,0 +1,88 @@
+#pragma once
+// YAML bindings of the walking sections: gait (Sect. 2.2, Table C2), the QDMC controller's
+// settings (Sect. 2.3) and the walking start (Sect. 3.1). See config/binding.hpp.
+#include "config/schema.hpp"
+#include "gait/gait_spec.hpp"
+#include "gait/initial_posture.hpp"
+
+namespace biped::config {
+
+template <class V>
+void visit(V& v, gait::LegDescriptors& d) {
+  v.optional_number("step_length", d.step_length_m, Unit::kM, Range::positive(3),
+                    "S: heel-to-heel step length of this leg's step (m)");
+  v.optional_number("step_time", d.step_time_s, Unit::kS, Range::positive(3),
+                    "T: swing time of this leg's step (s)");
+  v.optional_number("push_off_speed", d.push_off_speed_m_per_s, Unit::kMPerS, Range::positive(5),
+                    "V_TO: CoM horizontal speed at this leg's toe-off (m/s)");
+}
+
+template <class V>
+void visit_gait(V& v, gait::GaitSpec& g, gait::LegDescriptors& both) {
+  // the descriptors for both legs, then per-leg overrides (asymmetric gaits, Fig. 14)
+  visit(v, both);
+  v.on_load([&] {
+    if (both.step_length_m || both.step_time_s || both.push_off_speed_m_per_s) g.leg[0] = g.leg[1] = both;
+  });
+  v.section("right", g.leg[0], "descriptors of the right leg's steps (override the common ones)");
+  v.section("left", g.leg[1], "descriptors of the left leg's steps (override the common ones)");
+  v.field("double_support_time", g.double_support_time_s, Unit::kS, Range::positive(2),
+          "planned double-support (push-off) duration (paper: 0.17 s)");
+  v.field("trunk_angle", g.trunk_angle_rad, Unit::kDeg, Range::between(-60, 60),
+          "trunk reference, forward lean positive (deg)");
+  v.field("cycles", g.cycles, Range::between(1, 1000), "gait cycles (strides) to walk");
+  v.field("swing_knee_flexion_at_contact", g.swing_knee_flexion_at_contact_rad, Unit::kDeg,
+          Range::between(0, 90), "swing knee at heel contact in the App. B reconstruction (Table C2: 4)");
+  v.field("swing_ankle_at_contact", g.swing_ankle_at_contact_rad, Unit::kDeg, Range::between(-40, 40),
+          "swing ankle (dorsiflexion +) at heel contact in the App. B reconstruction");
+}
+
+template <class V>
+void visit(V& v, gait::ControllerSpec& c) {
+  v.field("sample_time", c.sample_time_s, Unit::kS, Range::positive(0.2), "QDMC sample time Δt (s)");
+  v.section_fn("move_suppression", "λ of Eq. 11b per joint type (cost per N m of torque move)", [&](auto& v) {
+    v.field("hip", c.move_suppression[0], Unit::kNone, Range::positive(1e6), "λ of the hips");
+    v.field("knee", c.move_suppression[1], Unit::kNone, Range::positive(1e6), "λ of the knees");
+    v.field("ankle", c.move_suppression[2], Unit::kNone, Range::positive(1e6), "λ of the ankles");
+  });
+  v.field("min_horizon", c.min_horizon, Range::between(1, 100), "minimum horizon (samples)");
+  v.field("torque_limit", c.torque_limit_Nm, Unit::kNm, Range::positive(1e5),
+          "|u| ≤ limit on every active torque (Eq. 15), N m");
+  v.field("move_limit", c.move_limit_Nm, Unit::kNm, Range::positive(1e5), "|Δu| ≤ limit per sample (Eq. 18), N m");
+  v.field("move_blocks", c.move_blocks, Range::between(0, 40),
+          "0: one move per sample (the paper); n: moves in n blocks of lengths 1,1,2,2,4,4,...");
+  v.field("stance_force_limits", c.stance_force_limits,
+          "keep the stance feet's normal forces ≥ min_normal_force over the horizon (Eq. 16)");
+  v.field("min_normal_force", c.min_normal_force_N, Unit::kN, Range::non_negative(1e4), "N");
+  v.field("back_heel_force_limit", c.back_heel_force_limit, "in double support also limit the back heel");
+  v.field("push_off_on_ball", c.push_off_on_ball,
+          "double support: linearize with the back heel off the ground (foot pivoting on its ball)");
+  v.field("relax_swing_leg_at_toe_off", c.relax_swing_leg_at_toe_off,
+          "the swing leg's torques restart from zero at toe-off");
+  v.section_fn("clearance", "swing-foot clearance limit (not in Table C2; gait_spec.hpp)", [&](auto& v) {
+    v.field("height", c.clearance_m, Unit::kM, Range::non_negative(0.2), "heel and ball at least this high (m)");
+    v.field("active_fraction", c.clearance_active_fraction, Unit::kNone, Range::between(0, 1),
+            "over this first fraction of the planned swing");
+  });
+  v.section("prediction", c.prediction, "integrator of the free response y*");
+}
+
+template <class V>
+void visit(V& v, gait::WalkingStart& w) {
+  v.choice("stance_leg", w.stance_side,
+           Choices<int>{{"right", model::kRight, "right foot on the ground"}, {"left", model::kLeft, "left foot"}},
+           "the stance leg at t = 0");
+  v.field("speed", w.speed_m_per_s, Unit::kMPerS, Range::between(0, 5), "hip horizontal velocity (m/s)");
+  v.field("stance_leg_angle", w.stance_leg_angle_rad, Unit::kDeg, Range::between(-45, 45),
+          "straight stance leg from the vertical, ankle ahead of the hip + (deg)");
+  v.field("swing_thigh_angle", w.swing_thigh_angle_rad, Unit::kDeg, Range::between(-90, 90), "deg");
+  v.field("swing_knee_flexion", w.swing_knee_flexion_rad, Unit::kDeg, Range::between(0, 140), "deg");
+  v.field("swing_foot_angle", w.swing_foot_angle_rad, Unit::kDeg, Range::between(-90, 90), "deg, toe up +");
+  v.field("swing_thigh_rate", w.swing_thigh_rate_rad_per_s, Unit::kRadPerS, Range::between(-20, 20), "rad/s");
+  v.field("swing_knee_flexion_rate", w.swing_knee_flexion_rate_rad_per_s, Unit::kRadPerS, Range::between(-20, 20),
+          "rad/s");
+  v.field("trunk_angle", w.trunk_angle_rad, Unit::kDeg, Range::between(-60, 60), "forward lean + (deg)");
+  v.field("penetration", w.penetration_m, Unit::kM, Range::between(0, 0.01), "stance sole in the ground (m)");
+}
+
+}  // namespace biped::config

@@ -1,0 +1,129 @@
+#include "gait/biped_plant.hpp"
+
+#include <cmath>
+
+#include "plant/linearize.hpp"
+
+namespace biped::gait {
+
+using model::kNq;
+using model::kNx;
+
+BipedPlant::BipedPlant(const model::Model& m, const plant::IntegratorSettings& prediction_settings)
+    : model_(m), plant_(m, prediction_settings) {
+  for (int j = 0; j < model::kNumJoints; ++j)
+    if (m.joints[j].actuated) actuated_.push_back(j);
+}
+
+void BipedPlant::set_outputs(const std::vector<ResolvedOutput>& outputs, const std::array<bool, 2>& stance) {
+  outputs_ = outputs;
+  stance_ = stance;
+}
+
+model::PlantInput BipedPlant::plant_input(const Eigen::Ref<const Eigen::VectorXd>& u) const {
+  model::PlantInput in;
+  for (std::size_t i = 0; i < actuated_.size(); ++i) in.torque_Nm[actuated_[i]] = u[static_cast<int>(i)];
+  in.stance = stance_;
+  return in;
+}
+
+double BipedPlant::output_value(const model::Model& m, const ResolvedOutput& o, const plant::PlantState& s) {
+  const model::VecQd q = s.x.head<kNq>();
+  switch (o.quantity) {
+    case Quantity::kJointFlexion: return o.sign * o.scale * model::joint_angle(q, o.index);
+    case Quantity::kSegmentAngle: return o.sign * o.scale * q[model::angle_coord(o.index)];
+    case Quantity::kComVelocityX: {
+      const model::VecQd qd = s.x.tail<kNq>();
+      return model::com_velocity(m, q, qd).x();
+    }
+    case Quantity::kPointHeight: {
+      const Eigen::Vector2d p = model::contact_point_position(m, q, o.index);
+      return p.x() * m.ground.nx() + p.y() * m.ground.ny();
+    }
+    case Quantity::kNormalForce: {
+      const model::VecQd qd = s.x.tail<kNq>();
+      const Eigen::Vector2d p = model::contact_point_position(m, q, o.index);
+      const Eigen::Vector2d v = model::contact_point_velocity(m, q, qd, o.index);
+      const model::Ground& g = m.ground;
+      const double gap = p.x() * g.nx() + p.y() * g.ny();
+      const double vn = v.x() * g.nx() + v.y() * g.ny();
+      // the linear spring-damper law of the frozen contact mode (not clamped): a constraint
+      // F ≥ 0 on it keeps the controller from relying on the ground pulling
+      if (s.contact.mode[o.index] == model::ContactMode::kAir) return 0.0;
+      return -m.contact.stiffness_y_N_per_m * gap - m.contact.damping_y_Ns_per_m * vn;
+    }
+  }
+  return 0.0;
+}
+
+void BipedPlant::outputs(const State& st, Eigen::Ref<Eigen::VectorXd> y) {
+  const auto& s = static_cast<const BipedState&>(st).s;
+  for (std::size_t i = 0; i < outputs_.size(); ++i)
+    y[static_cast<int>(i)] = output_value(model_, outputs_[i], s);
+}
+
+void BipedPlant::linearize(const State& st, const Eigen::Ref<const Eigen::VectorXd>& u,
+                           Eigen::Ref<Eigen::MatrixXd> A_c, Eigen::Ref<Eigen::MatrixXd> B_c,
+                           Eigen::Ref<Eigen::MatrixXd> C) {
+  const auto& s = static_cast<const BipedState&>(st).s;
+  const model::PlantInput in = plant_input(u);
+  plant::Linearization lin;
+  model::ContactState cs = s.contact;
+  for (int c = 0; c < model::kNumContacts; ++c) {
+    if (as_air_[c]) {
+      cs.mode[c] = model::ContactMode::kAir;
+    } else if (cs.mode[c] == model::ContactMode::kSlideForward || cs.mode[c] == model::ContactMode::kSlideBackward) {
+      // a sliding point is linearized as sticking where it is: Coulomb friction tied to the
+      // normal spring makes the frozen-slide linearization unstable (eigenvalues up to
+      // ~200 /s measured), which the step responses over a horizon amplify by e^{λ P Δt}
+      const Eigen::Vector2d p = model::contact_point_position(model_, s.x.head<kNq>(), c);
+      cs.mode[c] = model::ContactMode::kStick;
+      cs.anchor_x[c] = p.x();
+      cs.anchor_y[c] = p.y();
+    }
+  }
+  plant::linearize(model_, s.x, cs, in, lin);
+  A_c = lin.A;
+  for (std::size_t i = 0; i < actuated_.size(); ++i) B_c.col(static_cast<int>(i)) = lin.B.col(actuated_[i]);
+  // output Jacobian
+  plant::PlantState p = s;
+  for (std::size_t i = 0; i < outputs_.size(); ++i) {
+    const ResolvedOutput& o = outputs_[i];
+    auto row = C.row(static_cast<int>(i));
+    row.setZero();
+    if (o.quantity == Quantity::kJointFlexion) {
+      row[model::angle_coord(model::kJointDistal[o.index])] = o.sign * o.scale;
+      row[model::angle_coord(model::kJointProximal[o.index])] = -o.sign * o.scale;
+    } else if (o.quantity == Quantity::kSegmentAngle) {
+      row[model::angle_coord(o.index)] = o.sign * o.scale;
+    } else {
+      for (int k = 0; k < kNx; ++k) {
+        const double h = 1e-6 * (1.0 + std::fabs(s.x[k]));
+        p.x[k] = s.x[k] + h;
+        const double yp = output_value(model_, o, p);
+        p.x[k] = s.x[k] - h;
+        const double ym = output_value(model_, o, p);
+        p.x[k] = s.x[k];
+        row[k] = (yp - ym) / (2.0 * h);
+      }
+    }
+  }
+}
+
+bool BipedPlant::advance(State& st, const Eigen::Ref<const Eigen::VectorXd>& u, double dt_s) {
+  auto& s = static_cast<BipedState&>(st).s;
+  const model::PlantInput in = plant_input(u);
+  return plant_.advance(s, in, dt_s).status == plant::AdvanceStatus::kOk;
+}
+
+void BipedPlant::copy_state(const State& src, State& dst) const {
+  static_cast<BipedState&>(dst).s = static_cast<const BipedState&>(src).s;
+}
+
+std::unique_ptr<control::ControlledPlant::State> BipedPlant::clone_state(const State& s) const {
+  auto p = std::make_unique<BipedState>();
+  p->s = static_cast<const BipedState&>(s).s;
+  return p;
+}
+
+}  // namespace biped::gait

@@ -1,0 +1,67 @@
+#pragma once
+// The biped as the QDMC controller sees it (control/controlled_plant.hpp): the plant state,
+// the actuated joint torques as inputs, the phase's outputs, and the linearization with the
+// contact modes frozen (DESIGN.md "The controller", step 1).
+//
+//   x = (q, q̇) (18), u = torques of the actuated joints (nu ≤ 6), y = the phase's outputs.
+//   A_c = ∂F/∂x, B_c = ∂F/∂u at the current state, modes and anchors frozen;
+//   C = ∂y/∂x (angles are linear in q; the CoM velocity and the contact normal forces are
+//   differentiated by central differences).
+// The prediction (free response y*) integrates a copy of the state with this object's own
+// CVODE plant, which handles touch-downs inside the horizon exactly as the real plant does.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/controlled_plant.hpp"
+#include "gait/outputs.hpp"
+#include "plant/plant.hpp"
+
+namespace biped::gait {
+
+struct BipedState : control::ControlledPlant::State {
+  plant::PlantState s;
+};
+
+class BipedPlant : public control::ControlledPlant {
+ public:
+  BipedPlant(const model::Model& m, const plant::IntegratorSettings& prediction_settings);
+
+  int num_states() const override { return model::kNx; }
+  int num_inputs() const override { return static_cast<int>(actuated_.size()); }
+  int num_outputs() const override { return static_cast<int>(outputs_.size()); }
+
+  // The outputs of the current phase and the legs' roles (sets PlantInput::stance too).
+  void set_outputs(const std::vector<ResolvedOutput>& outputs, const std::array<bool, 2>& stance);
+  // Contact points that the LINEARIZATION treats as off the ground even while they touch it
+  // (the nonlinear free response always uses the true modes). In double support the back
+  // heel: push-off is the back foot pivoting on its ball, and a heel frozen in stick would
+  // make the linear model's ankle push the body backwards (the flat-foot ankle strategy).
+  void set_linearize_as_air(const std::array<bool, model::kNumContacts>& mask) { as_air_ = mask; }
+
+  void linearize(const State& s, const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::MatrixXd> A_c,
+                 Eigen::Ref<Eigen::MatrixXd> B_c, Eigen::Ref<Eigen::MatrixXd> C) override;
+  void outputs(const State& s, Eigen::Ref<Eigen::VectorXd> y) override;
+  bool advance(State& s, const Eigen::Ref<const Eigen::VectorXd>& u, double dt_s) override;
+  void copy_state(const State& src, State& dst) const override;
+  std::unique_ptr<State> clone_state(const State& s) const override;
+  const std::string& last_error() const override { return plant_.last_error(); }
+
+  // Torques of all six joints from the input vector (zero for passive joints).
+  model::PlantInput plant_input(const Eigen::Ref<const Eigen::VectorXd>& u) const;
+  const std::vector<int>& actuated_joints() const { return actuated_; }
+  const plant::PlantStats& prediction_stats() const { return plant_.stats(); }
+
+  // The value of one resolved output at a state.
+  static double output_value(const model::Model& m, const ResolvedOutput& o, const plant::PlantState& s);
+
+ private:
+  const model::Model& model_;
+  plant::Plant plant_;
+  std::vector<int> actuated_;
+  std::vector<ResolvedOutput> outputs_;
+  std::array<bool, 2> stance_{};
+  std::array<bool, model::kNumContacts> as_air_{};
+};
+
+}  // namespace biped::gait

@@ -1,0 +1,142 @@
+#include "gait/control_step.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "control/successive_qdmc.hpp"
+#include "gait/walker.hpp"
+
+namespace biped::gait {
+
+namespace {
+constexpr int kMaxOutputs = 10;   // output slots: objectives + limits, padded (fixed QP shape)
+constexpr int kMaxHorizon = 160;  // samples: a 1.6 s phase at 10 ms
+}  // namespace
+
+struct ControlStep::Impl {
+  BipedPlant& plant;
+  const ControllerSpec& spec;
+  std::vector<ResolvedOutput> padded;
+  control::SuccessiveQdmc qdmc;
+  control::QdmcObjectives obj;
+
+  static control::QdmcSettings settings_of(const ControllerSpec& s) {
+    control::QdmcSettings q;
+    q.min_horizon = s.min_horizon;
+    if (s.move_blocks > 0) q.block_lengths = control::doubling_blocks(s.move_blocks);
+    q.variables = (s.torque_limit_Nm < ControllerSpec::kNoLimit_Nm) ? control::QdmcVariables::AbsoluteInputs
+                                                   : control::QdmcVariables::Moves;
+    return q;
+  }
+
+  Impl(BipedPlant& p, const ControllerSpec& s)
+      : plant(p),
+        spec(s),
+        padded(kMaxOutputs),
+        qdmc((p.set_outputs(std::vector<ResolvedOutput>(kMaxOutputs), {}), p), kMaxHorizon, settings_of(s)),
+        obj(p.num_inputs(), kMaxOutputs, kMaxHorizon) {
+    const auto& act = p.actuated_joints();
+    for (std::size_t i = 0; i < act.size(); ++i) {
+      const int type = act[i] % 3;
+      obj.move_suppression[static_cast<int>(i)] = s.move_suppression[type];
+      const double ul = (s.torque_limit_Nm < ControllerSpec::kNoLimit_Nm) ? s.torque_limit_Nm : INFINITY;
+      const double dl = (s.move_limit_Nm < ControllerSpec::kNoLimit_Nm) ? s.move_limit_Nm : INFINITY;
+      obj.u_min[static_cast<int>(i)] = -ul;
+      obj.u_max[static_cast<int>(i)] = ul;
+      obj.du_min[static_cast<int>(i)] = -dl;
+      obj.du_max[static_cast<int>(i)] = dl;
+    }
+  }
+};
+
+ControlStep::ControlStep(BipedPlant& plant, const ControllerSpec& spec)
+    : impl_(std::make_unique<Impl>(plant, spec)) {}
+ControlStep::~ControlStep() = default;
+
+bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const SampleProblem& p, SampleRecord& rec,
+                       StageTiming& timing) {
+  Impl& I = *impl_;
+  const int n = static_cast<int>(p.outputs.size());
+  if (n > kMaxOutputs) {
+    error_ = "more than " + std::to_string(kMaxOutputs) + " controlled and constrained outputs";
+    return false;
+  }
+  // pad the output slots: unused ones repeat output 0 with zero weight and no limits
+  for (int r = 0; r < kMaxOutputs; ++r) {
+    I.padded[r] = (r < n) ? p.outputs[r] : (n > 0 ? p.outputs[0] : ResolvedOutput{});
+    control::OutputObjective& o = I.obj.outputs[r];
+    if (r < n) {
+      const SampleObjective& so = p.objectives[r];
+      o.kind = so.end_point ? control::OutputKind::EndPoint : control::OutputKind::Continuous;
+      o.weight = so.weight;
+      o.end_sample = 0;
+      I.obj.set_reference(r, so.reference);
+      I.obj.set_output_limits(r, so.y_min, so.y_max);
+      if (so.limit_samples > 0)
+        for (int k = so.limit_samples; k < kMaxHorizon; ++k) {
+          I.obj.y_min(r, k) = -INFINITY;
+          I.obj.y_max(r, k) = INFINITY;
+        }
+    } else {
+      o.kind = control::OutputKind::Continuous;
+      o.weight = 0.0;
+      I.obj.set_reference(r, 0.0);
+      I.obj.set_output_limits(r, -INFINITY, INFINITY);
+    }
+  }
+  I.plant.set_outputs(I.padded, p.stance);
+  I.plant.set_linearize_as_air(p.linearize_as_air);
+  const control::SampleResult sr = I.qdmc.step(state, u, I.obj, I.spec.sample_time_s, p.horizon);
+  timing.linearize_s += sr.times.linearize_s;
+  timing.step_response_s += sr.times.step_response_s;
+  timing.free_response_s += sr.times.free_response_s;
+  timing.matrices_s += sr.times.matrices_s;
+  timing.qp_s += sr.times.qp_s;
+  rec.qp_status = static_cast<int>(sr.qdmc.status);
+  rec.qp_iterations = sr.qdmc.qp.iterations;
+  rec.sample_status = static_cast<int>(sr.status);
+  if (std::getenv("BIPED_DEBUG")) {
+    Eigen::VectorXd y(kMaxOutputs);
+    I.plant.outputs(state, y);
+    const auto pred = I.qdmc.predicted_outputs();
+    const auto yfree = I.qdmc.free_response();
+    std::fprintf(stderr, "t=%.3f P=%d st=%d qp=%d |", state.s.t_s, p.horizon, (int)sr.status, (int)sr.qdmc.status);
+    for (int r = 0; r < n; ++r)
+      std::fprintf(stderr, " y%d=%.2f ref=%.2f free_end=%.2f pred_end=%.2f;", r, y[r], p.objectives[r].reference,
+                   yfree(r, yfree.cols() - 1), pred(r, pred.cols() - 1));
+    std::fprintf(stderr, " u=");
+    for (int i = 0; i < u.size(); ++i) std::fprintf(stderr, "%.0f ", I.qdmc.u_next()[i]);
+    if (sr.status != control::SampleStatus::Ok) {
+      const auto H = I.qdmc.solver().hessian();
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+      std::fprintf(stderr, " MSG: %s Hdiag [%.3g, %.3g] eig [%.3g, %.3g] finite %d", sr.qdmc.message,
+                   H.diagonal().minCoeff(), H.diagonal().maxCoeff(), es.eigenvalues().minCoeff(),
+                   es.eigenvalues().maxCoeff(), (int)H.allFinite());
+      Eigen::EigenSolver<Eigen::MatrixXd> ea(I.qdmc.A_c());
+      double mr = -1e300;
+      for (int k = 0; k < ea.eigenvalues().size(); ++k) mr = std::max(mr, ea.eigenvalues()[k].real());
+      std::fprintf(stderr, " max Re eig(A_c) %.3g modes %d%d%d%d", mr, (int)state.s.contact.mode[0], (int)state.s.contact.mode[1],
+                   (int)state.s.contact.mode[2], (int)state.s.contact.mode[3]);
+      const auto S = I.qdmc.step_response();
+      for (int r = 0; r < n; ++r) std::fprintf(stderr, " |S_%d|=%.3g w=%.3g", r, S.row(r).cwiseAbs().maxCoeff(), p.objectives[r].weight);
+    }
+    std::fprintf(stderr, "\n");
+  }
+  switch (sr.status) {
+    case control::SampleStatus::Ok:
+      u = I.qdmc.u_next();
+      return true;
+    case control::SampleStatus::QpNotSolved:
+    case control::SampleStatus::AdvanceFailed:
+      return true;  // inputs held; recorded in the sample's status
+    case control::SampleStatus::DiscretizeFailed:
+    case control::SampleStatus::InvalidInput:
+      error_ = std::string(control::to_string(sr.status)) + ": " + sr.qdmc.message;
+      return false;
+  }
+  return true;
+}
+
+}  // namespace biped::gait

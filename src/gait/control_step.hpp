@@ -1,0 +1,52 @@
+#pragma once
+// One sample of the global controller for the biped: the phase's objectives turned into a
+// QDMC problem (Eqs. 2–21) and solved by successive linearization (control/successive_qdmc).
+#include <Eigen/Core>
+#include <array>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gait/biped_plant.hpp"
+#include "gait/gait_spec.hpp"
+
+namespace biped::gait {
+
+struct SampleRecord;
+struct StageTiming;
+
+// One output's role in this sample: an objective (weight > 0) and/or a limit.
+struct SampleObjective {
+  double weight = 0.0;
+  bool end_point = false;
+  double reference = 0.0;
+  double y_min = -std::numeric_limits<double>::infinity();
+  double y_max = std::numeric_limits<double>::infinity();
+  int limit_samples = 0;  // > 0: the limits hold for samples 1..limit_samples only
+};
+
+struct SampleProblem {
+  int horizon = 1;
+  std::array<bool, 2> stance{};  // legs bearing weight (phase-dependent passive joints)
+  std::array<bool, model::kNumContacts> linearize_as_air{};  // see BipedPlant::set_linearize_as_air
+  std::vector<ResolvedOutput> outputs;
+  std::vector<SampleObjective> objectives;  // one per output
+};
+
+class ControlStep {
+ public:
+  ControlStep(BipedPlant& plant, const ControllerSpec& spec);
+  ~ControlStep();
+  // Computes u(k) from u(k−1) (in/out) at the current state.
+  bool step(const BipedState& state, Eigen::VectorXd& u, const SampleProblem& p, SampleRecord& rec,
+            StageTiming& timing);
+  const std::string& last_error() const { return error_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string error_;
+};
+
+}  // namespace biped::gait

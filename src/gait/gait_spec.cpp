@@ -1,0 +1,55 @@
+#include "gait/gait_spec.hpp"
+
+#include <stdexcept>
+
+namespace biped::gait {
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+Objective make(const std::string& name, double ref, double weight, bool end_point) {
+  Objective o;
+  if (!parse_output_name(name, o.output)) throw std::logic_error("unknown output " + name);
+  o.reference = ref;
+  o.weight = weight;
+  o.end_point = end_point;
+  return o;
+}
+}  // namespace
+
+PhaseSpec table_c2_swing() {
+  PhaseSpec p;
+  p.objectives.push_back(make("swing_knee_flexion", 4.0 * kDeg, 200.0, true));
+  Objective femur = make("swing_thigh_angle", 0.0, 2e3, true);
+  femur.reconstructed = true;
+  p.objectives.push_back(femur);
+  p.objectives.push_back(make("stance_knee_flexion", 0.0, 60.0, false));
+  Objective trunk = make("trunk_angle", 0.0, 200.0, false);
+  trunk.trunk_reference = true;
+  p.objectives.push_back(trunk);
+  return p;
+}
+
+PhaseSpec table_c2_push_off() {
+  PhaseSpec p;
+  Objective speed = make("com_velocity_x", 0.0, 100.0, true);
+  speed.reconstructed = true;
+  p.objectives.push_back(speed);
+  p.objectives.push_back(make("front_knee_flexion", 20.0 * kDeg, 100.0, true));
+  Objective trunk = make("trunk_angle", 0.0, 200.0, false);
+  trunk.trunk_reference = true;
+  p.objectives.push_back(trunk);
+  return p;
+}
+
+GaitSpec basic_gait() {
+  GaitSpec g;
+  for (auto& l : g.leg) {
+    l.step_length_m = 0.75;
+    l.push_off_speed_m_per_s = 1.25;
+  }
+  g.swing = table_c2_swing();
+  g.push_off = table_c2_push_off();
+  return g;
+}
+
+}  // namespace biped::gait

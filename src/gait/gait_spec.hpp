@@ -1,0 +1,119 @@
+#pragma once
+// What a gait run is asked to do: the gait descriptors (Sect. 2.2), the objectives of each
+// phase (Table C2) and the controller's settings (Sect. 2.3). Plain data with the paper's
+// defaults; the config layer fills it from YAML.
+//
+// Table C2 (angles in degrees, speeds in m/s; R = reconstructed, App. B):
+//   swing phase:  swing knee flexion 4 (end point, γ 200), swing femur R (end point, γ 2e3),
+//                 stance knee flexion 0 (continuous, γ 60), trunk 0 (continuous, γ 200)
+//   push off:     CoM speed x R (end point, γ 100), front knee flexion 20 (end point, γ 100),
+//                 trunk 0 (continuous, γ 200)
+// The weights γ multiply the output errors in the units of gait/outputs.hpp (SI: rad, m/s;
+// see there why the paper's weights must mean radians).
+//
+// Choices the paper leaves open, each a setting here (defaults and why):
+//   sample_time 0.01 s       — 42 samples for the paper's 0.42 s swing, 17 for its 0.17 s
+//                              double support: fine enough for the swing leg's ~3 Hz motion,
+//                              coarse enough for a horizon of a few dozen samples.
+//   move_suppression λ       — not given by the paper (Eq. 11b). Per N m of torque move; see
+//                              the defaults in ControllerSpec and the README for the reasoning.
+//   min_horizon 3 samples    — the shrinking horizon's last samples leave few degrees of
+//                              freedom; below 3 the end-point objective is held at 3.
+//   toe-off                  — push-off objectives hold until the back toe leaves the ground
+//                              or the planned double-support time has elapsed, whichever is
+//                              first; then the swing phase begins (its objectives pull the
+//                              toe off if it is still down).
+#include <array>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gait/outputs.hpp"
+#include "plant/settings.hpp"
+
+namespace biped::gait {
+
+struct Objective {
+  OutputSpec output;
+  bool reconstructed = false;  // reference from App. B (swing femur, CoM speed)
+  bool trunk_reference = false;  // reference = gait.trunk_angle
+  double reference = 0.0;      // in the output's units (gait/outputs.hpp): rad, m/s
+  double weight = 0.0;         // γ
+  bool end_point = false;      // false: continuous
+};
+
+// A constraint on an output over the horizon (Eq. 16); ±inf = absent. With active_fraction
+// < 1 the limit holds only for predicted samples in the first active_fraction of the phase's
+// planned duration (a swing-foot clearance limit must let the foot come down for heel
+// contact).
+struct OutputLimit {
+  OutputSpec output;
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  double active_fraction = 1.0;
+};
+
+struct PhaseSpec {
+  std::vector<Objective> objectives;
+  std::vector<OutputLimit> limits;
+};
+
+// The descriptors of one leg: S and T of the step it takes as the swing leg, V_TO of the
+// push-off it makes as the back leg. Exactly two of the three are given.
+struct LegDescriptors {
+  std::optional<double> step_length_m;
+  std::optional<double> step_time_s;
+  std::optional<double> push_off_speed_m_per_s;
+};
+
+struct GaitSpec {
+  std::array<LegDescriptors, 2> leg;  // [right, left]
+  double double_support_time_s = 0.17;
+  double trunk_angle_rad = 0.0;       // forward lean positive
+  int cycles = 10;
+  double swing_knee_flexion_at_contact_rad = 4.0 * M_PI / 180.0;  // App. B posture at HC
+  double swing_ankle_at_contact_rad = 0.0;
+  PhaseSpec swing;
+  PhaseSpec push_off;
+};
+
+struct ControllerSpec {
+  double sample_time_s = 0.01;
+  // λ per joint, in 1/(N m) units of the cost (Eq. 11b): hip, knee, ankle (both sides).
+  // Not given by the paper. A move of Δu N m costs (λ Δu)²; with outputs in rad and m/s
+  // and Table C2's γ, λ = 1 makes a 35 N m move cost as much as 1° of swing-femur error at
+  // heel contact (γ 2e3). The ankles get λ = 0.2: the push-off must be able to spend
+  // ~100 N m of ankle torque on 0.3–0.4 m/s of CoM speed (γ 100), which costs (100·0.3)²
+  // ≈ 900 and would never pay at λ = 1 ((1·100)² = 1e4). See README "Walking".
+  std::array<double, 3> move_suppression = {1.0, 1.0, 0.2};
+  int min_horizon = 3;
+  // |u| ≤ limit (Eq. 15) and |Δu| ≤ limit per sample (Eq. 18); ≥ kNoLimit_Nm means none
+  static constexpr double kNoLimit_Nm = 1e4;
+  double torque_limit_Nm = 250.0;  // physiological bound (the paper's unconstrained peaks ≤ 140 N m)
+  double move_limit_Nm = kNoLimit_Nm;
+  // Normal force of the stance foot's contact points kept ≥ this over the horizon (Eq. 16
+  // output limits): the linearized contact cannot pull (DESIGN.md "Where walking ...").
+  bool stance_force_limits = true;
+  double min_normal_force_N = 0.0;
+  bool back_heel_force_limit = false;  // in double support also limit the back heel's force
+  bool push_off_on_ball = true;  // double support: linearize with the back heel off the ground
+  bool relax_swing_leg_at_toe_off = true;  // the swing leg's torques restart from zero at toe-off
+  // Swing-foot clearance (not in Table C2: the paper found knee flexion sufficient, our
+  // controller drags the toe without it): heel and ball ≥ clearance_m above the ground over
+  // the first clearance_active_fraction of the planned swing. 0 m disables it.
+  double clearance_m = 0.01;
+  double clearance_active_fraction = 0.6;
+  int move_blocks = 0;  // 0: no blocking; else moves grouped into this many blocks per input
+  plant::IntegratorSettings prediction;  // the free response's integrator
+};
+
+// The paper's basic gait (Sect. 3.1): S 0.75 m, V_TO 1.25 m/s, double support 0.17 s, and
+// the objectives of Table C2.
+GaitSpec basic_gait();
+
+// Table C2's objectives of each phase.
+PhaseSpec table_c2_swing();
+PhaseSpec table_c2_push_off();
+
+}  // namespace biped::gait

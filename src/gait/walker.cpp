@@ -1,0 +1,372 @@
+#include "gait/walker.hpp"
+
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "gait/biped_plant.hpp"
+#include "gait/control_step.hpp"
+#include "gait/reconstruction.hpp"
+
+namespace biped::gait {
+
+using model::ContactMode;
+using model::kNq;
+
+const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::kSwing: return "swing";
+    case Phase::kLanding: return "landing";
+    case Phase::kDoubleSupport: return "double_support";
+  }
+  return "unknown";
+}
+
+namespace {
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+bool foot_in_contact(const plant::PlantState& s, int side) {
+  return s.contact.mode[model::heel_of(side)] != ContactMode::kAir ||
+         s.contact.mode[model::ball_of(side)] != ContactMode::kAir;
+}
+bool foot_sticks(const plant::PlantState& s, int side) {
+  return s.contact.mode[model::heel_of(side)] == ContactMode::kStick ||
+         s.contact.mode[model::ball_of(side)] == ContactMode::kStick;
+}
+
+// The fall criteria of DESIGN.md: returns a message, empty while standing.
+std::string fall_check(const model::Model& m, const plant::PlantState& s, const WalkSettings& w) {
+  const model::VecQd q = s.x.head<kNq>();
+  const auto k = model::kinematics<double>(m.body, q);
+  const double standing_hip = m.body.segment[model::kThighR].length_m + m.body.segment[model::kShankR].length_m -
+                              m.body.foot.heel_local_m.y;
+  const double hip_h = q[model::kHipY] - m.ground.height_m(q[model::kHipX]);
+  if (hip_h < w.fall_hip_height_fraction * standing_hip)
+    return "hip height " + std::to_string(hip_h) + " m below " + std::to_string(w.fall_hip_height_fraction) +
+           " of standing";
+  if (std::fabs(q[model::kPhiTrunk]) > w.fall_trunk_angle_rad)
+    return std::string("trunk ") + (q[model::kPhiTrunk] > 0 ? "backward" : "forward") + " past " +
+           std::to_string(w.fall_trunk_angle_rad * 180.0 / M_PI) + " deg";
+  // knees (the shanks' origins) and the head at the ground
+  for (int side = 0; side < 2; ++side) {
+    const auto& p = k.origin[model::shank_of(side)];
+    if (p.y() < m.ground.height_m(p.x())) return std::string(side == 0 ? "right" : "left") + " knee at the ground";
+  }
+  return {};
+}
+
+double com_x(const model::Model& m, const plant::PlantState& s) {
+  return model::com_position(m, s.x.head<kNq>()).x();
+}
+
+}  // namespace
+
+WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpec& ctrl,
+                const plant::IntegratorSettings& plant_settings, const WalkingStart& start,
+                const WalkSettings& settings) {
+  using clock = std::chrono::steady_clock;
+  const double cpu0 = thread_cpu_seconds();
+  WalkResult res;
+  plant::Plant real(m, plant_settings);
+  BipedPlant bp(m, ctrl.prediction);
+  ControlStep controller(bp, ctrl);
+
+  model::VecQd q0, qd0;
+  walking_start_state(m, start, q0, qd0);
+  BipedState st;
+  st.s = plant::make_state(m, q0, qd0);
+
+  const double dt = ctrl.sample_time_s;
+  const double dt_rec = 1.0 / settings.record_rate_hz;
+  res.trajectory.reserve(static_cast<std::size_t>(settings.record_rate_hz * 12.0));
+
+  // phase state
+  Phase phase = Phase::kSwing;
+  int swing = 1 - start.stance_side;  // swing leg (swing phase) / back leg (double support)
+  int stance = start.stance_side;     // stance leg / front leg
+  double phase_start = 0.0;
+  int planned_samples = 0;
+  int samples_in_phase = 0;
+  double swing_thigh_ref_deg = 0.0;
+  double speed_ref = 0.0;
+  int right_contacts = 0;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(bp.num_inputs());
+  model::PlantInput in = bp.plant_input(u);
+
+  auto stance_flags = [&]() {
+    std::array<bool, 2> f{};
+    f[stance] = true;
+    if (phase != Phase::kSwing) f[swing] = true;
+    return f;
+  };
+
+  auto contact_posture = [&]() {
+    ContactPosture cp;
+    cp.swing_knee_flexion_rad = gait.swing_knee_flexion_at_contact_rad;
+    cp.swing_ankle_rad = gait.swing_ankle_at_contact_rad;
+    cp.trunk_phi_rad = -gait.trunk_angle_rad;
+    return cp;
+  };
+
+  // Begins a swing phase of leg `swing` at the current state: App. B reconstruction.
+  auto begin_swing = [&]() -> bool {
+    phase = Phase::kSwing;
+    phase_start = st.s.t_s;
+    samples_in_phase = 0;
+    const LegDescriptors& d = gait.leg[swing];
+    const SwingStart ss = swing_start_from_state(m, st.s.x.head<kNq>(), st.s.x.tail<kNq>(), stance);
+    const ContactPosture cp = contact_posture();
+    Reconstruction r;
+    if (d.step_time_s) {
+      r = reconstruct_step_length(m, ss, cp, *d.step_time_s, ss.com_vx_m_per_s);
+    } else {
+      r = reconstruct_step_time(m, ss, cp, *d.step_length_m, ss.com_vx_m_per_s);
+    }
+    StepRecord step;
+    step.swing_side = swing;
+    step.t_toe_off_s = st.s.t_s;
+    step.push_off_speed_m_per_s = ss.com_vx_m_per_s;
+    if (!r.ok) {
+      res.status = "fell";
+      res.message = "no heel contact reachable from the swing start at t = " + std::to_string(st.s.t_s) +
+                    " s: " + r.message;
+      return false;
+    }
+    planned_samples = std::max(1, static_cast<int>(std::lround(r.step_time_s / dt)));
+    swing_thigh_ref_deg = r.swing_thigh_rad;
+    step.planned_step_time_s = r.step_time_s;
+    step.planned_step_length_m = r.step_length_m;
+    step.swing_thigh_reference_deg = swing_thigh_ref_deg * 180.0 / M_PI;
+    res.steps.push_back(step);
+    return true;
+  };
+
+  // Begins double support (leg `stance` in front, `swing` behind).
+  auto begin_double_support = [&]() -> bool {
+    phase = Phase::kDoubleSupport;
+    phase_start = st.s.t_s;
+    samples_in_phase = 0;
+    planned_samples = std::max(1, static_cast<int>(std::lround(gait.double_support_time_s / dt)));
+    const LegDescriptors& d = gait.leg[swing];  // the back leg pushes off
+    if (d.push_off_speed_m_per_s) {
+      speed_ref = *d.push_off_speed_m_per_s;
+    } else {
+      const LegDescriptors& next = gait.leg[swing];  // the back leg takes the next step
+      const SwingStart ss = swing_start_predicted_at_toe_off(m, st.s.x.head<kNq>(), st.s.x.tail<kNq>(), stance,
+                                                             gait.double_support_time_s);
+      const Reconstruction r =
+          reconstruct_push_off_speed(m, ss, contact_posture(), *next.step_length_m, *next.step_time_s);
+      if (!r.ok) {
+        res.status = "fell";
+        res.message = "no push-off speed reconstructs the commanded step at t = " + std::to_string(st.s.t_s) +
+                      " s: " + r.message;
+        return false;
+      }
+      speed_ref = r.push_off_speed_m_per_s;
+    }
+    if (!res.steps.empty()) res.steps.back().push_off_reference_m_per_s = speed_ref;
+    return true;
+  };
+
+  // Objectives of this sample.
+  auto build_problem = [&](SampleProblem& p) {
+    const PhaseSpec& ps = (phase == Phase::kSwing) ? gait.swing : gait.push_off;
+    Roles roles;
+    roles.swing_or_back = swing;
+    roles.stance_or_front = stance;
+    roles.double_support = phase != Phase::kSwing;
+    const int remaining = planned_samples - samples_in_phase;
+    p.horizon = std::max(ctrl.min_horizon, remaining);
+    p.outputs.clear();
+    p.objectives.clear();
+    for (const Objective& o : ps.objectives) {
+      SampleObjective so;
+      so.weight = o.weight;
+      so.end_point = o.end_point;
+      so.reference = o.reconstructed ? ((o.output.quantity == Quantity::kComVelocityX) ? speed_ref : swing_thigh_ref_deg)
+                                     : (o.trunk_reference ? gait.trunk_angle_rad : o.reference);
+      p.outputs.push_back(resolve(o.output, roles));
+      p.objectives.push_back(so);
+    }
+    for (const OutputLimit& l : ps.limits) {
+      const ResolvedOutput r = resolve(l.output, roles);
+      if (r.quantity == Quantity::kNormalForce && st.s.contact.mode[r.index] == ContactMode::kAir) continue;
+      SampleObjective so;
+      so.weight = 0.0;
+      so.y_min = l.min;
+      so.y_max = l.max;
+      if (l.active_fraction < 1.0) {
+        so.limit_samples = static_cast<int>(std::floor(l.active_fraction * planned_samples)) - samples_in_phase;
+        if (so.limit_samples <= 0) continue;  // released
+      }
+      p.outputs.push_back(r);
+      p.objectives.push_back(so);
+    }
+    if (phase == Phase::kSwing && ctrl.clearance_m > 0.0) {
+      const int until = static_cast<int>(std::floor(ctrl.clearance_active_fraction * planned_samples)) - samples_in_phase;
+      if (until > 0) {
+        for (int point : {model::heel_of(swing), model::ball_of(swing)}) {
+          ResolvedOutput r;
+          r.quantity = Quantity::kPointHeight;
+          r.index = point;
+          SampleObjective so;
+          so.y_min = ctrl.clearance_m;
+          so.limit_samples = until;
+          p.outputs.push_back(r);
+          p.objectives.push_back(so);
+        }
+      }
+    }
+    if (ctrl.stance_force_limits) {
+      auto add_force = [&](int point) {
+        if (st.s.contact.mode[point] == ContactMode::kAir) return;
+        ResolvedOutput r;
+        r.quantity = Quantity::kNormalForce;
+        r.index = point;
+        SampleObjective so;
+        so.weight = 0.0;
+        so.y_min = ctrl.min_normal_force_N;
+        p.outputs.push_back(r);
+        p.objectives.push_back(so);
+      };
+      add_force(model::heel_of(stance));
+      add_force(model::ball_of(stance));
+      if (phase != Phase::kSwing) {
+        if (ctrl.back_heel_force_limit) add_force(model::heel_of(swing));
+        add_force(model::ball_of(swing));
+      }
+    }
+  };
+
+  if (!begin_swing()) {
+    res.t_end_s = st.s.t_s;
+    res.cpu_seconds = thread_cpu_seconds() - cpu0;
+    return res;
+  }
+  res.trajectory.record(m, st.s, in);
+
+  SampleProblem prob;
+  plant::EventBuffer ev;
+  const int max_samples = static_cast<int>(settings.max_duration_s / dt);
+  for (int k = 0; k < max_samples; ++k) {
+    // 1. the controller
+    build_problem(prob);
+    prob.stance = stance_flags();
+    prob.linearize_as_air = {};
+    if (phase != Phase::kSwing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
+    SampleRecord rec;
+    rec.t_s = st.s.t_s;
+    rec.phase = phase;
+    rec.horizon = prob.horizon;
+    if (!controller.step(st, u, prob, rec, res.timing)) {
+      res.status = "failed";
+      res.message = "controller at t = " + std::to_string(st.s.t_s) + " s: " + controller.last_error();
+      break;
+    }
+    res.samples.push_back(rec);
+    in = bp.plant_input(u);
+    in.stance = stance_flags();
+
+    // 2. the plant over one sample, recording at the record rate, stopping at every event
+    const auto t_plant = clock::now();
+    const double t_end = st.s.t_s + dt;
+    bool failed = false;
+    bool heel_contact = false, stuck = false, toe_off = false;
+    double t_event_hc = 0.0;
+    double step_len_at_hc = 0.0;
+    while (st.s.t_s < t_end - 1e-12) {
+      const double next_rec = std::min(t_end, (std::floor(st.s.t_s / dt_rec + 1e-9) + 1.0) * dt_rec);
+      ev.clear();
+      const auto r = real.advance(st.s, in, next_rec - st.s.t_s, &ev, /*stop_at_event=*/true);
+      if (r.status != plant::AdvanceStatus::kOk) {
+        res.status = "failed";
+        res.message = "plant at t = " + std::to_string(st.s.t_s) + " s: " + real.last_error();
+        failed = true;
+        break;
+      }
+      res.trajectory.add_events(ev);
+      for (int e = 0; e < ev.count; ++e) {
+        const auto& x = ev.events[e];
+        const int side = (x.point == model::kHeelL || x.point == model::kBallL) ? model::kLeft : model::kRight;
+        if (phase == Phase::kSwing && side == swing && x.from == ContactMode::kAir && !heel_contact) {
+          // a touch-down ends the swing only in front of the stance foot: a toe that brushes
+          // the ground behind it (foot clearance) is a scuff and the swing goes on
+          const model::VecQd q = st.s.x.head<kNq>();
+          const double x_heel_sw = model::contact_point_position(m, q, model::heel_of(swing)).x();
+          const double x_ball_st = model::contact_point_position(m, q, model::ball_of(stance)).x();
+          if (x_heel_sw <= x_ball_st) {
+            ++res.scuffs;
+            continue;
+          }
+          heel_contact = true;
+          t_event_hc = x.t_s;
+          step_len_at_hc = model::contact_point_position(m, q, model::heel_of(swing)).x() -
+                           model::contact_point_position(m, q, model::heel_of(stance)).x();
+          for (int i = 0; i < model::kNx; ++i) res.steps.back().x_at_contact[i] = st.s.x[i];
+        }
+      }
+      if (!r.stopped_at_event || std::fabs(st.s.t_s - next_rec) < 1e-12) res.trajectory.record(m, st.s, in);
+    }
+    res.timing.plant_s += std::chrono::duration<double>(clock::now() - t_plant).count();
+    if (failed) break;
+    ++samples_in_phase;
+
+    // 3. phase transitions (at the sample boundary; event times are exact)
+    const auto t_book = clock::now();
+    if (heel_contact) {
+      StepRecord& step = res.steps.back();
+      step.t_heel_contact_s = t_event_hc;
+      step.step_length_m = step_len_at_hc;
+      if (swing == model::kRight && ++right_contacts > gait.cycles) break;
+      // double-support control begins at heel contact (its planned duration counts from
+      // here); the double support itself is measured from the landed foot's zero velocity
+      std::swap(swing, stance);  // the landed leg is now in front
+      if (!begin_double_support()) break;
+      stuck = true;
+    }
+    if (phase == Phase::kDoubleSupport && res.steps.back().t_stick_s == 0.0 && foot_sticks(st.s, stance))
+      res.steps.back().t_stick_s = st.s.t_s;
+    if (!stuck && phase == Phase::kDoubleSupport) {
+      const bool back_off = !foot_in_contact(st.s, swing);
+      if (back_off || samples_in_phase >= planned_samples) {
+        toe_off = true;
+        if (!res.steps.empty()) {
+          res.steps.back().t_next_toe_off_s = st.s.t_s;
+          res.steps.back().complete = true;
+        }
+        if (!begin_swing()) break;
+        if (ctrl.relax_swing_leg_at_toe_off) {
+          const auto& act = bp.actuated_joints();
+          for (std::size_t i = 0; i < act.size(); ++i)
+            if (act[i] / 3 == swing) u[static_cast<int>(i)] = 0.0;
+        }
+      }
+    }
+    (void)toe_off;
+    const std::string fell = fall_check(m, st.s, settings);
+    res.timing.bookkeeping_s += std::chrono::duration<double>(clock::now() - t_book).count();
+    if (!fell.empty()) {
+      res.status = "fell";
+      res.message = fell + " at t = " + std::to_string(st.s.t_s) + " s";
+      break;
+    }
+  }
+  res.cycles_completed = std::max(0, right_contacts - 1);
+  if (res.status == "walked" && right_contacts <= gait.cycles) {
+    res.status = "failed";
+    res.message = "time limit of " + std::to_string(settings.max_duration_s) + " s reached";
+  }
+  res.t_end_s = st.s.t_s;
+  res.cpu_seconds = thread_cpu_seconds() - cpu0;
+  (void)com_x;
+  return res;
+}
+
+}  // namespace biped::gait

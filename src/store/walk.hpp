@@ -1,0 +1,20 @@
+#pragma once
+// HDF5 layout of one walking run (biped simulate with controller qdmc):
+//   /runs/0/                 the trajectory (store/trajectory.hpp)
+//   /runs/0/steps/           one row per step: swing_side, t_toe_off, t_heel_contact, t_stick,
+//                            t_next_toe_off, step_length, push_off_speed, planned_step_time,
+//                            planned_step_length, swing_thigh_reference, push_off_reference
+//   /runs/0/samples/         one row per controller sample: time, phase, horizon, qp_status,
+//                            qp_iterations, sample_status (the QP's story, for diagnosis)
+//   /runs/0/summary          attributes: status, message, the measured descriptors, E_m, ...
+//   /runs/0/work             Table 2: positive/negative work (4 phases × 6 joints), net and
+//                            active, J
+#include "gait/summary.hpp"
+#include "gait/walker.hpp"
+#include "store/hdf5.hpp"
+
+namespace biped::store {
+
+void write_walk(Group& run, const gait::WalkResult& r, const gait::GaitSummary& s);
+
+}  // namespace biped::store
