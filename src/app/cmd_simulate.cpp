@@ -2,13 +2,15 @@
 //
 // The steps (each a block below):
 //   1. load the config strictly, --set overrides on top       (ConfigError → exit 2)
-//   2. open the output file: -o, or output/<config stem>.h5  (cannot create it → exit 2)
-//   3. build the initial state: initial_state.q / qdot when q is given, else the standing
-//      posture with the soles drop_height above the floor; contact modes from the geometry
-//      (plant::make_state: penetrating points stick where they are)
+//   2. pick the driver of controller.type (driver_for: THE dispatch point) and build the
+//      initial state: initial_state.q / qdot when q is given, else the posture — standing:
+//      the soles drop_height above the floor, with qdot; walking: gait::walking_start_state
+//      (q and q̇ of initial_state.walking). Contact modes from the geometry (plant::make_state:
+//      penetrating points stick where they are)            (not available → exit 2)
+//   3. open the output file: -o, or output/<config stem>.h5  (cannot create it → exit 2)
 //   4. stamp the file with what made it (store::write_run_metadata, status "running"), so a
 //      run killed half-way leaves a file that says so
-//   5. run: the controller dispatch (run_controller) picks what drives the plant
+//   5. run the driver
 //   6. write /runs/0 (store::write_trajectory), /summary, and the final status
 //   7. print the summary (a short table, or one JSON object with --json)
 //
@@ -31,6 +33,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <stdexcept>
 #include <string>
@@ -38,8 +41,10 @@
 
 #include "app/commands.hpp"
 #include "app/json.hpp"
+#include "app/simulate_walk.hpp"
 #include "config/error.hpp"
 #include "config/run_config.hpp"
+#include "gait/initial_posture.hpp"
 #include "model/dynamics.hpp"
 #include "plant/passive_run.hpp"
 #include "plant/recorder.hpp"
@@ -73,26 +78,41 @@ struct RunOutcome {
 const char* controller_name(config::ControllerType t) {
   switch (t) {
     case config::ControllerType::kNone: return "none";
+    case config::ControllerType::kQdmc: return "qdmc";
   }
   return "unknown";
 }
 
-// ---- 3. the initial state ----
+// Bad input found after loading (a setting this command cannot run): exit code 2.
+class BadInput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// ---- 2. the initial state ----
 
 plant::PlantState initial_state(const config::RunConfig& c) {
-  model::VecQd q, qd;
+  model::VecQd q = model::VecQd::Constant(std::nan(""));
+  model::VecQd qd = model::VecQd::Zero();
   for (int i = 0; i < model::kNq; ++i) qd[i] = c.initial.qdot[i];  // radians already
   if (c.initial.has_q) {
     for (int i = 0; i < model::kNq; ++i) q[i] = c.initial.q[i];
   } else {
     switch (c.initial.posture) {
-      case config::Posture::kStanding: q = model::standing_posture(c.model, c.initial.drop_height_m); break;
+      case config::Posture::kStanding:
+        q = model::standing_posture(c.model, c.initial.drop_height_m);
+        break;
+      case config::Posture::kWalking:
+        gait::walking_start_state(c.model, c.initial.walking, q, qd);
+        break;
     }
   }
+  if (!q.allFinite() || !qd.allFinite())
+    throw BadInput("initial_state: this posture gives no finite initial state");
   return plant::make_state(c.model, q, qd, 0.0);
 }
 
-// ---- 5. the controller dispatch ----
+// ---- 2. the controller dispatch ----
 
 RunOutcome from_passive(plant::PassiveRunResult&& r) {
   RunOutcome o;
@@ -107,23 +127,30 @@ RunOutcome from_passive(plant::PassiveRunResult&& r) {
   return o;
 }
 
-// THE dispatch point: controller.type selects what drives the plant. A new controller (the
-// QDMC walker, Sect. 2.3) adds its enumerator to config::ControllerType and one case here
-// returning a RunOutcome; the file, the summary and the exit code then follow unchanged.
-RunOutcome run_controller(const config::RunConfig& c, const plant::PlantState& x0) {
+// A run of the plant from the initial state, driven by one controller.
+using Driver = std::function<RunOutcome(const plant::PlantState& x0)>;
+
+// THE dispatch point: controller.type selects what drives the plant. A new controller adds
+// one case here returning a Driver (e.g. the QDMC walker of the gait layer, which may ignore
+// x0 and start from initial_state.walking); the file, the summary and the exit code then
+// follow unchanged. A type without a driver is bad input (exit 2), found before any output.
+Driver driver_for(const config::RunConfig& c) {
   switch (c.controller.type) {
-    case config::ControllerType::kNone: {
-      plant::PassiveRunSettings s;
-      s.duration_s = c.simulation.duration_s;
-      s.record_rate_Hz = c.simulation.record_rate_Hz;
-      return from_passive(plant::run_passive(c.model, c.integrator, x0, s));
-    }
+    case config::ControllerType::kNone:
+      return [&c](const plant::PlantState& x0) {
+        plant::PassiveRunSettings s;
+        s.duration_s = c.simulation.duration_s;
+        s.record_rate_Hz = c.simulation.record_rate_Hz;
+        return from_passive(plant::run_passive(c.model, c.integrator, x0, s));
+      };
+    case config::ControllerType::kQdmc:
+      break;  // not wired into `biped simulate` yet
   }
-  throw std::logic_error(fmt::format("run_controller: controller.type {} has no driver",
-                                     static_cast<int>(c.controller.type)));
+  throw BadInput(fmt::format("controller.type: {}: biped simulate cannot run this controller yet",
+                             controller_name(c.controller.type)));
 }
 
-// ---- helpers of 2, 4, 7 ----
+// ---- helpers of 3, 4, 7 ----
 
 // The command line of this process, shell-quoted (Linux: /proc/self/cmdline).
 std::string this_command_line(const SimulateArgs& a) {
@@ -269,7 +296,18 @@ int run_simulate(const SimulateArgs& a) {
     return kExitBadInput;
   }
 
-  // 2. the output file
+  // 2. the driver and the initial state
+  Driver driver;
+  plant::PlantState x0;
+  try {
+    driver = driver_for(c);
+    x0 = initial_state(c);
+  } catch (const BadInput& e) {
+    std::fprintf(stderr, "%s: %s\n", a.config.c_str(), e.what());
+    return kExitBadInput;
+  }
+
+  // 3. the output file
   std::string output = a.output;
   if (output.empty()) {
     output = (fs::path("output") / fs::path(a.config).stem()).string() + ".h5";
@@ -291,9 +329,6 @@ int run_simulate(const SimulateArgs& a) {
   }
 
   try {
-    // 3. the initial state
-    const plant::PlantState x0 = initial_state(c);
-
     // 4. what made the file
     store::RunMetadata meta;
     meta.config_yaml = c.resolved_yaml;
@@ -304,7 +339,7 @@ int run_simulate(const SimulateArgs& a) {
     file.flush();
 
     // 5. the run
-    const RunOutcome o = run_controller(c, x0);
+    const RunOutcome o = driver(x0);
 
     // 6. the results
     store::Group run = file.create_group("runs/0");

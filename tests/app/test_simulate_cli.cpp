@@ -152,6 +152,25 @@ TEST(SimulateCli, QuietStandingCarriesBodyWeight) {
   EXPECT_NEAR(fy, weight, 0.005 * weight);
 }
 
+// posture: walking starts from the gait layer's walking start (gait::walking_start_state):
+// the hip moves forward at initial_state.walking.speed and the stance foot is on the ground.
+// Without a controller the biped then falls; the run itself completes.
+TEST(SimulateCli, WalkingPostureStartsFromTheWalkingStart) {
+  TempH5 out;
+  const Result r = run_biped("simulate " + quote(config("passive_drop.yaml")) + " -o " + quote(out.path) +
+                             " --set initial_state.posture=walking --set simulation.duration=0.2 --json");
+  ASSERT_EQ(r.rc, 0) << r.err << r.out;
+  const biped::config::RunConfig c = biped::config::load_run_config(
+      config("passive_drop.yaml"), {"initial_state.posture=walking"});
+  File f(out.path, FileMode::kReadOnly);
+  const biped::plant::Trajectory tr = biped::store::read_trajectory(f.open_group("runs/0"));
+  ASSERT_EQ(tr.size(), 101u);
+  EXPECT_NEAR(tr.qd.front()[biped::model::kHipX], c.initial.walking.speed_m_per_s, 1e-9);
+  const int stance = c.initial.walking.stance_side;
+  EXPECT_NE(tr.contact_mode.front()[biped::model::heel_of(stance)], 0);  // in the ground at t = 0
+  EXPECT_EQ(tr.contact_mode.front()[biped::model::heel_of(1 - stance)], 0);  // swing foot in the air
+}
+
 // A numerical failure is a status, not a crash: the file is written with status "failed"
 // and the message, and the exit code is 1. (One CVODE step per call cannot reach 2 ms.)
 TEST(SimulateCli, NumericalFailureExitsOneAndStillWritesTheFile) {
