@@ -144,7 +144,7 @@ Driver driver_for(const config::RunConfig& c) {
         return from_passive(plant::run_passive(c.model, c.integrator, x0, s));
       };
     case config::ControllerType::kQdmc:
-      break;  // not wired into `biped simulate` yet
+      return nullptr;  // walking writes its own layout: app/simulate_walk.cpp (step 5)
   }
   throw BadInput(fmt::format("controller.type: {}: biped simulate cannot run this controller yet",
                              controller_name(c.controller.type)));
@@ -338,7 +338,8 @@ int run_simulate(const SimulateArgs& a) {
     store::write_run_metadata(file, meta);
     file.flush();
 
-    // 5. the run
+    // 5. the run (walking, controller qdmc, has its own run, file layout and summary)
+    if (!driver) return simulate_walk(c, output, file, a.json);
     const RunOutcome o = driver(x0);
 
     // 6. the results

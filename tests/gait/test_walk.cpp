@@ -1,0 +1,46 @@
+// The walker end to end on the basic gait (configs/basic_gait.yaml). Walking does not yet
+// reach a steady gait (README "Walking"); what is tested here is what holds today and must
+// keep holding: the first swing phase, driven by the App. B reconstruction and the Table C2
+// end-point objectives, lands its heel at the commanded step length, on time, and every
+// run ends with a status and a message.
+#include <gtest/gtest.h>
+
+#include "config/run_config.hpp"
+#include "gait/summary.hpp"
+#include "gait/walker.hpp"
+
+using namespace biped;
+
+namespace {
+gait::WalkResult first_steps(double duration_s) {
+  const config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
+  gait::WalkSettings ws;
+  ws.max_duration_s = duration_s;
+  return gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+}
+}  // namespace
+
+// The first swing: S within 10 % of the commanded 0.75 m (measured 0.723 m), heel contact
+// within 15 % of the reconstructed step time (measured 0.462 s against 0.495 s).
+TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
+  const gait::WalkResult r = first_steps(0.6);
+  ASSERT_GE(r.steps.size(), 1u) << r.status << ": " << r.message;
+  const gait::StepRecord& s = r.steps.front();
+  ASSERT_GT(s.t_heel_contact_s, 0.0) << "no heel contact: " << r.status << ": " << r.message;
+  EXPECT_NEAR(s.step_length_m, 0.75, 0.075);
+  const double T = s.t_heel_contact_s - s.t_toe_off_s;
+  EXPECT_NEAR(T, s.planned_step_time_s, 0.15 * s.planned_step_time_s);
+  EXPECT_GT(s.planned_step_time_s, 0.3);
+  EXPECT_LT(s.planned_step_time_s, 0.6);
+}
+
+// A run always ends with a status (walked, fell, failed) and, unless it walked, a message;
+// the trajectory and the controller's samples are recorded up to the end.
+TEST(GaitWalk, EveryRunEndsWithAStatus) {
+  const gait::WalkResult r = first_steps(3.0);
+  EXPECT_TRUE(r.status == "walked" || r.status == "fell" || r.status == "failed") << r.status;
+  if (r.status != "walked") EXPECT_FALSE(r.message.empty());
+  ASSERT_GT(r.trajectory.size(), 10u);
+  EXPECT_NEAR(r.trajectory.time_s.back(), r.t_end_s, 1e-9);
+  EXPECT_FALSE(r.samples.empty());
+}
