@@ -9,8 +9,8 @@
 # per cent of the commanded step length, then the gait diverges and the biped falls.
 controller:
   type: qdmc
-  sample_time: 0.01          # s (not given by the paper)
-  move_suppression: {hip: 1, knee: 1, ankle: 0.2}   # λ, Eq. 11b (not given by the paper)
+  sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
+  move_suppression: {hip: 1, knee: 1, ankle: 1, push_off_ankle: 0.2}   # λ, Eq. 11b (not given by the paper)
   torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
 initial_state:
   posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from

@@ -185,11 +185,12 @@ initial_state:
 controller:
   type: none                 # one of: none (no active torques: passive dynamics),
                              # qdmc (the QDMC global controller walking the gait)
-  sample_time: 0.01          # s: QDMC sample Δt (not given by the paper)
+  sample_time: 0.03          # s: QDMC sample Δt (not given by the paper; gait_spec.hpp)
   move_suppression:          # λ of Eq. 11b, cost per N m of torque move (not given by the paper;
     hip: 1                   # see src/gait/gait_spec.hpp and the README for the reasoning)
     knee: 1
-    ankle: 0.2
+    ankle: 1                 # in the swing phase
+    push_off_ankle: 0.2      # in double support: the push-off must be able to use the ankles
   min_horizon: 3             # samples: the end point is held this far ahead at the phase end
   torque_limit: 250          # N m: |u| bound on every active torque (Eq. 15); 10000 = none
   move_limit: 10000          # N m per sample: |Δu| bound (Eq. 18); 10000 = none

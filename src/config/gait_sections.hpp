@@ -43,7 +43,9 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.section_fn("move_suppression", "λ of Eq. 11b per joint type (cost per N m of torque move)", [&](auto& v) {
     v.field("hip", c.move_suppression[0], Unit::kNone, Range::positive(1e6), "λ of the hips");
     v.field("knee", c.move_suppression[1], Unit::kNone, Range::positive(1e6), "λ of the knees");
-    v.field("ankle", c.move_suppression[2], Unit::kNone, Range::positive(1e6), "λ of the ankles");
+    v.field("ankle", c.move_suppression[2], Unit::kNone, Range::positive(1e6), "λ of the ankles (swing phase)");
+    v.field("push_off_ankle", c.push_off_ankle_move_suppression, Unit::kNone, Range::positive(1e6),
+            "λ of the ankles in double support (push-off)");
   });
   v.field("min_horizon", c.min_horizon, Range::between(1, 100), "minimum horizon (samples)");
   v.field("torque_limit", c.torque_limit_Nm, Unit::kNm, Range::positive(1e5),

@@ -86,6 +86,8 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
       I.obj.set_output_limits(r, -INFINITY, INFINITY);
     }
   }
+  const auto& act = I.plant.actuated_joints();
+  for (std::size_t i = 0; i < act.size(); ++i) I.obj.move_suppression[static_cast<int>(i)] = p.move_suppression[act[i]];
   I.plant.set_outputs(I.padded, p.stance);
   I.plant.set_linearize_as_air(p.linearize_as_air);
   const control::SampleResult sr = I.qdmc.step(state, u, I.obj, I.spec.sample_time_s, p.horizon);

@@ -30,6 +30,7 @@ struct SampleProblem {
   int horizon = 1;
   std::array<bool, 2> stance{};  // legs bearing weight (phase-dependent passive joints)
   std::array<bool, model::kNumContacts> linearize_as_air{};  // see BipedPlant::set_linearize_as_air
+  std::array<double, model::kNumJoints> move_suppression{};  // λ of each joint this sample (Eq. 11b)
   std::vector<ResolvedOutput> outputs;
   std::vector<SampleObjective> objectives;  // one per output
 };

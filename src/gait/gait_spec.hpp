@@ -12,9 +12,13 @@
 // see there why the paper's weights must mean radians).
 //
 // Choices the paper leaves open, each a setting here (defaults and why):
-//   sample_time 0.01 s       — 42 samples for the paper's 0.42 s swing, 17 for its 0.17 s
-//                              double support: fine enough for the swing leg's ~3 Hz motion,
-//                              coarse enough for a horizon of a few dozen samples.
+//   sample_time 0.03 s       — 14 samples for the paper's 0.42 s swing, 6 for its 0.17 s
+//                              double support. Measured on the basic gait: at 0.01 s the
+//                              second swing overran its plan by 90 % and landed at 0.43 m; at
+//                              0.03 s both first steps land within 3 % of the commanded
+//                              0.75 m (0.767 and 0.762 m), at a third of the CPU time. Each
+//                              move then acts for 30 ms, and the linear model is trusted over
+//                              fewer, longer samples.
 //   move_suppression λ       — not given by the paper (Eq. 11b). Per N m of torque move; see
 //                              the defaults in ControllerSpec and the README for the reasoning.
 //   min_horizon 3 samples    — the shrinking horizon's last samples leave few degrees of
@@ -79,14 +83,18 @@ struct GaitSpec {
 };
 
 struct ControllerSpec {
-  double sample_time_s = 0.01;
+  double sample_time_s = 0.03;
   // λ per joint, in 1/(N m) units of the cost (Eq. 11b): hip, knee, ankle (both sides).
   // Not given by the paper. A move of Δu N m costs (λ Δu)²; with outputs in rad and m/s
   // and Table C2's γ, λ = 1 makes a 35 N m move cost as much as 1° of swing-femur error at
-  // heel contact (γ 2e3). The ankles get λ = 0.2: the push-off must be able to spend
-  // ~100 N m of ankle torque on 0.3–0.4 m/s of CoM speed (γ 100), which costs (100·0.3)²
-  // ≈ 900 and would never pay at λ = 1 ((1·100)² = 1e4). See README "Walking".
-  std::array<double, 3> move_suppression = {1.0, 1.0, 0.2};
+  // heel contact (γ 2e3). In double support the ankles get λ = 0.2: the push-off must be
+  // able to spend ~100 N m of ankle torque on 0.3–0.4 m/s of CoM speed (γ 100), which
+  // costs (0.2·100)² = 400 against (100·0.3)² = 900 and would never pay at λ = 1
+  // ((1·100)² = 1e4). See README "Walking".
+  std::array<double, 3> move_suppression = {1.0, 1.0, 1.0};
+  // λ of the ankles in double support (push-off); in the swing phase the ankles keep the
+  // value above, so the stance ankle is not the cheapest lever for the swing objectives
+  double push_off_ankle_move_suppression = 0.2;
   int min_horizon = 3;
   // |u| ≤ limit (Eq. 15) and |Δu| ≤ limit per sample (Eq. 18); ≥ kNoLimit_Nm means none
   static constexpr double kNoLimit_Nm = 1e4;

@@ -260,6 +260,10 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     build_problem(prob);
     prob.stance = stance_flags();
     prob.linearize_as_air = {};
+    for (int j = 0; j < model::kNumJoints; ++j) {
+      prob.move_suppression[j] = ctrl.move_suppression[j % 3];
+      if (phase != Phase::kSwing && j % 3 == 2) prob.move_suppression[j] = ctrl.push_off_ankle_move_suppression;
+    }
     if (phase != Phase::kSwing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
     SampleRecord rec;
     rec.t_s = st.s.t_s;
