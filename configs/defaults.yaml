@@ -202,7 +202,8 @@ controller:
   relax_swing_leg_at_toe_off: true   # the swing leg's torques restart from zero at toe-off
   clearance:                 # swing-foot clearance limit (not in Table C2)
     height: 0.01             # m: heel and ball at least this high ...
-    active_fraction: 0.6     # ... over this first fraction of the planned swing
+    start_fraction: 0.15     # ... from this fraction of the planned swing ...
+    active_fraction: 0.6     # ... to this fraction
   prediction:                # the free response y*'s integrator (as integrator above)
     relative_tolerance: 1.0e-06
     absolute_tolerance: 1.0e-08

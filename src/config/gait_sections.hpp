@@ -63,8 +63,10 @@ void visit(V& v, gait::ControllerSpec& c) {
           "the swing leg's torques restart from zero at toe-off");
   v.section_fn("clearance", "swing-foot clearance limit (not in Table C2; gait_spec.hpp)", [&](auto& v) {
     v.field("height", c.clearance_m, Unit::kM, Range::non_negative(0.2), "heel and ball at least this high (m)");
+    v.field("start_fraction", c.clearance_start_fraction, Unit::kNone, Range::between(0, 1),
+            "from this fraction of the planned swing ...");
     v.field("active_fraction", c.clearance_active_fraction, Unit::kNone, Range::between(0, 1),
-            "over this first fraction of the planned swing");
+            "... to this fraction of the planned swing");
   });
   v.section("prediction", c.prediction, "integrator of the free response y*");
 }

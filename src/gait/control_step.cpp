@@ -79,6 +79,10 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
           I.obj.y_min(r, k) = -INFINITY;
           I.obj.y_max(r, k) = INFINITY;
         }
+      for (int k = 0; k < so.limit_from - 1 && k < kMaxHorizon; ++k) {
+        I.obj.y_min(r, k) = -INFINITY;
+        I.obj.y_max(r, k) = INFINITY;
+      }
     } else {
       o.kind = control::OutputKind::Continuous;
       o.weight = 0.0;

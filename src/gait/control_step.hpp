@@ -24,6 +24,7 @@ struct SampleObjective {
   double y_min = -std::numeric_limits<double>::infinity();
   double y_max = std::numeric_limits<double>::infinity();
   int limit_samples = 0;  // > 0: the limits hold for samples 1..limit_samples only
+  int limit_from = 1;     // ... and from sample limit_from on (earlier samples unlimited)
 };
 
 struct SampleProblem {

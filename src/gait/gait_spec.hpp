@@ -108,9 +108,12 @@ struct ControllerSpec {
   bool push_off_on_ball = true;  // double support: linearize with the back heel off the ground
   bool relax_swing_leg_at_toe_off = true;  // the swing leg's torques restart from zero at toe-off
   // Swing-foot clearance (not in Table C2: the paper found knee flexion sufficient, our
-  // controller drags the toe without it): heel and ball ≥ clearance_m above the ground over
-  // the first clearance_active_fraction of the planned swing. 0 m disables it.
+  // controller drags the toe without it): heel and ball ≥ clearance_m above the ground from
+  // clearance_start_fraction to clearance_active_fraction of the planned swing (not at its
+  // very start: a foot that has just left the ground cannot be 1 cm up one sample later).
+  // 0 m disables it.
   double clearance_m = 0.01;
+  double clearance_start_fraction = 0.15;
   double clearance_active_fraction = 0.6;
   int move_blocks = 0;  // 0: no blocking; else moves grouped into this many blocks per input
   plant::IntegratorSettings prediction;  // the free response's integrator

@@ -211,7 +211,8 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     }
     if (phase == Phase::kSwing && ctrl.clearance_m > 0.0) {
       const int until = static_cast<int>(std::floor(ctrl.clearance_active_fraction * planned_samples)) - samples_in_phase;
-      if (until > 0) {
+      const int from = static_cast<int>(std::ceil(ctrl.clearance_start_fraction * planned_samples)) - samples_in_phase;
+      if (until > 0 && until >= from) {
         for (int point : {model::heel_of(swing), model::ball_of(swing)}) {
           ResolvedOutput r;
           r.quantity = Quantity::kPointHeight;
@@ -219,6 +220,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
           SampleObjective so;
           so.y_min = ctrl.clearance_m;
           so.limit_samples = until;
+          so.limit_from = std::max(1, from);
           p.outputs.push_back(r);
           p.objectives.push_back(so);
         }
