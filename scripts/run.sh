@@ -7,9 +7,12 @@
 #    sudo); 2. configure Release into build/ (as scripts/build.sh does) and build the biped
 #    executable only — the tests and benchmarks are built by scripts/test.sh — about 2 minutes
 #    from scratch on 2 cores; 3. the default run: the passive drop (configs/passive_drop.yaml)
-#    written to output/passive_drop.h5, its summary printed (well under a second).
-# Exit code: 1 if the build fails, else that of `biped simulate` (0 ok, 1 the run failed,
-# 2 bad input).
+#    written to output/passive_drop.h5, its summary printed (well under a second); 4. the
+#    paper's basic gait (configs/basic_gait.yaml) by the QDMC walker into
+#    output/basic_gait.h5 (about a second; README "Walking": today the biped takes two steps
+#    and falls), and its figures by scripts/plot_gait.py into output/.
+# Exit code: 1 if the build fails or a run fails numerically, 2 on bad input; a walk that
+# ends with status "fell" is a result (printed), not a failure of this script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -34,4 +37,17 @@ echo "run: build/biped simulate configs/passive_drop.yaml -o output/passive_drop
 rc=0
 build/biped simulate configs/passive_drop.yaml -o output/passive_drop.h5 || rc=$?
 echo "run: to see what the file holds: /usr/bin/python3 scripts/read_run.py output/passive_drop.h5"
-exit "$rc"
+[ "$rc" -eq 0 ] || exit "$rc"
+
+# 4. the basic gait of Sect. 3.1 (exit 1 = fell or failed: the status line says which)
+echo "run: build/biped simulate configs/basic_gait.yaml -o output/basic_gait.h5"
+wrc=0
+build/biped simulate configs/basic_gait.yaml -o output/basic_gait.h5 || wrc=$?
+if [ "$wrc" -eq 2 ]; then exit 2; fi
+if /usr/bin/python3 -c 'import numpy, h5py, matplotlib' 2>/dev/null; then
+  echo "run: /usr/bin/python3 scripts/plot_gait.py output/basic_gait.h5 --out output"
+  /usr/bin/python3 scripts/plot_gait.py output/basic_gait.h5 --out output > output/basic_gait_report.txt \
+    && echo "run: figures output/basic_gait_*.png, report output/basic_gait_report.txt"
+fi
+if h5dump -a /runs/0/summary/status output/basic_gait.h5 2>/dev/null | grep -q '"failed"'; then exit 1; fi
+exit 0
