@@ -10,13 +10,14 @@ PY=/usr/bin/python3
 if ! "$PY" -c "import numpy, h5py, matplotlib" 2>/dev/null; then
   echo "SKIP: $PY lacks numpy/h5py/matplotlib"; exit 0
 fi
-[ -x build/biped ] || { echo "FAIL: build/biped missing (bash scripts/build.sh)"; exit 1; }
+BIN=${BIPED_BINARY:-build/biped}   # ctest passes the built binary
+[ -x "$BIN" ] || { echo "FAIL: $BIN missing (bash scripts/build.sh)"; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
-rc=0; build/biped simulate configs/basic_gait.yaml -o "$tmp/walk.h5" >/dev/null 2>&1 || rc=$?
+rc=0; "$BIN" simulate configs/basic_gait.yaml -o "$tmp/walk.h5" >/dev/null 2>&1 || rc=$?
 [ "$rc" -le 1 ] || fail "simulate basic_gait exit $rc"
-build/biped simulate configs/passive_drop.yaml -o "$tmp/drop.h5" >/dev/null
+"$BIN" simulate configs/passive_drop.yaml -o "$tmp/drop.h5" >/dev/null
 
 "$PY" scripts/plot_gait.py "$tmp/walk.h5" --out "$tmp/out" >"$tmp/walk.txt" || fail "plot walk exit $?"
 "$PY" scripts/plot_gait.py "$tmp/drop.h5" --out "$tmp/out" >"$tmp/drop.txt" || fail "plot drop exit $?"
