@@ -5,8 +5,8 @@
 #
 #   build/biped simulate configs/basic_gait.yaml --json
 #
-# Status (see README "Walking"): the controller walks the first step to within a few
-# per cent of the commanded step length, then the gait diverges and the biped falls.
+# Status (see README "Walking"): the controller walks five steps, the first two within 4 % of
+# the commanded step length, then the gait diverges and the biped falls.
 controller:
   type: qdmc
   sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
@@ -29,3 +29,12 @@ gait:
   double_support_time: 0.17  # s
   trunk_angle: 0             # deg
   cycles: 10
+  # Two objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
+  # defaults): the back knee flexed at the end of double support (human toe-off ≈ 40°),
+  # without which the swing starts with the toe on the ground; and the stance foot kept flat
+  # in the swing phase (as the paper's model does), without which the stance ankle becomes a
+  # lever for the swing objectives and the foot rocks on its heel. With both, the walk goes
+  # from two steps to five before it falls.
+  back_knee_flexion_at_toe_off: 35   # deg
+  back_knee_weight: 300              # γ per rad
+  stance_foot_flat_weight: 300       # γ per rad

@@ -232,3 +232,6 @@ gait:
   cycles: 10                 # strides to walk
   swing_knee_flexion_at_contact: 4   # deg: App. B posture at heel contact (Table C2)
   swing_ankle_at_contact: 0  # deg, dorsiflexion +
+  back_knee_flexion_at_toe_off: 0    # deg; not in Table C2: back knee at the end of double support (0: off)
+  back_knee_weight: 100              # γ per rad of that objective
+  stance_foot_flat_weight: 0         # γ per rad; not in Table C2: stance foot flat in swing (0: off)

@@ -35,6 +35,12 @@ void visit_gait(V& v, gait::GaitSpec& g, gait::LegDescriptors& both) {
           Range::between(0, 90), "swing knee at heel contact in the App. B reconstruction (Table C2: 4)");
   v.field("swing_ankle_at_contact", g.swing_ankle_at_contact_rad, Unit::kDeg, Range::between(-40, 40),
           "swing ankle (dorsiflexion +) at heel contact in the App. B reconstruction");
+  v.field("back_knee_flexion_at_toe_off", g.back_knee_flexion_at_toe_off_rad, Unit::kDeg, Range::between(0, 90),
+          "not in Table C2: end-point objective on the back knee at the end of double support; 0: off");
+  v.field("back_knee_weight", g.back_knee_weight, Unit::kNone, Range::non_negative(1e6),
+          "γ of that objective (per rad)");
+  v.field("stance_foot_flat_weight", g.stance_foot_flat_weight, Unit::kNone, Range::non_negative(1e6),
+          "not in Table C2: γ of a continuous objective keeping the stance foot flat in swing; 0: off");
 }
 
 template <class V>

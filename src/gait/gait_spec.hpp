@@ -78,6 +78,17 @@ struct GaitSpec {
   int cycles = 10;
   double swing_knee_flexion_at_contact_rad = 4.0 * M_PI / 180.0;  // App. B posture at HC
   double swing_ankle_at_contact_rad = 0.0;
+  // Not in Table C2: an end-point objective on the back knee at the end of double support
+  // (human toe-off ≈ 40° of knee flexion, REFERENCE.md §5): without it the back knee leaves
+  // the ground straight, on its extension stop, and the swing begins with the toe on the
+  // ground. 0 disables it.
+  double back_knee_flexion_at_toe_off_rad = 0.0;
+  double back_knee_weight = 100.0;
+  // Not in Table C2: a continuous objective keeping the stance foot flat on the ground in
+  // the swing phase (the paper's model keeps it flat during single stance, Sect. 3.1): the
+  // force limits only guard points in contact, so a stance toe that lifts is unprotected
+  // and the stance ankle becomes a lever for the swing objectives. 0 disables it.
+  double stance_foot_flat_weight = 0.0;
   PhaseSpec swing;
   PhaseSpec push_off;
 };

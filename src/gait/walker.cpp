@@ -195,6 +195,26 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       p.outputs.push_back(resolve(o.output, roles));
       p.objectives.push_back(so);
     }
+    if (phase == Phase::kSwing && gait.stance_foot_flat_weight > 0.0) {
+      OutputSpec spec;
+      parse_output_name("stance_foot_angle", spec);
+      SampleObjective so;
+      so.weight = gait.stance_foot_flat_weight;
+      so.end_point = false;
+      so.reference = std::atan(m.ground.slope);
+      p.outputs.push_back(resolve(spec, roles));
+      p.objectives.push_back(so);
+    }
+    if (phase != Phase::kSwing && gait.back_knee_flexion_at_toe_off_rad > 0.0) {
+      OutputSpec spec;
+      parse_output_name("back_knee_flexion", spec);
+      SampleObjective so;
+      so.weight = gait.back_knee_weight;
+      so.end_point = true;
+      so.reference = gait.back_knee_flexion_at_toe_off_rad;
+      p.outputs.push_back(resolve(spec, roles));
+      p.objectives.push_back(so);
+    }
     for (const OutputLimit& l : ps.limits) {
       const ResolvedOutput r = resolve(l.output, roles);
       if (r.quantity == Quantity::kNormalForce && st.s.contact.mode[r.index] == ContactMode::kAir) continue;
