@@ -26,4 +26,18 @@ struct SimulateArgs {
 };
 int run_simulate(const SimulateArgs& a);
 
+struct SweepArgs {
+  std::string sweep;   // the sweep YAML (sweep/sweep_spec.hpp)
+  std::string output;  // -o; empty: output/<sweep stem>.h5
+  int threads = 0;     // --threads; 0: OpenMP's default (OMP_NUM_THREADS or the cores)
+  bool resume = false; // --resume: compute only the points the journal lacks
+};
+int run_sweep(const SweepArgs& a);  // app/cmd_sweep.cpp
+
+struct AnalyzeArgs {
+  std::string file;  // a sweep's HDF5 file
+  bool json = false;
+};
+int run_analyze(const AnalyzeArgs& a);  // app/cmd_analyze.cpp
+
 }  // namespace biped::app

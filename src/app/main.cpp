@@ -26,6 +26,19 @@ int main(int argc, char** argv) {
   sim->add_option("--set", sim_args.overrides, "Override a config key: --set gait.step_length=0.7");
   sim->add_flag("--json", sim_args.json, "One JSON summary object on stdout");
 
+  SweepArgs sweep_args;
+  auto* sweep = app.add_subcommand("sweep", "Run a grid of walks from a sweep YAML into one HDF5 file");
+  sweep->add_option("sweep", sweep_args.sweep, "Sweep YAML")->required();
+  sweep->add_option("-o,--output", sweep_args.output, "Output HDF5 file (default output/<sweep>.h5)");
+  sweep->add_option("--threads", sweep_args.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_flag("--resume", sweep_args.resume, "Continue an interrupted sweep: compute only the missing points");
+
+  AnalyzeArgs analyze_args;
+  auto* analyze = app.add_subcommand("analyze", "Feasible region, optimal step length S*(V) and its fit; into /analysis");
+  analyze->add_option("file", analyze_args.file, "A sweep's HDF5 file")->required();
+  analyze->add_flag("--json", analyze_args.json, "One JSON object on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -35,6 +48,8 @@ int main(int argc, char** argv) {
   try {
     if (*model) return run_model(model_args);
     if (*sim) return run_simulate(sim_args);
+    if (*sweep) return run_sweep(sweep_args);
+    if (*analyze) return run_analyze(analyze_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "biped: internal error: %s\n", e.what());
     return kExitRunFailed;
