@@ -235,3 +235,4 @@ gait:
   back_knee_flexion_at_toe_off: 0    # deg; not in Table C2: back knee at the end of double support (0: off)
   back_knee_weight: 100              # γ per rad of that objective
   stance_foot_flat_weight: 0         # γ per rad; not in Table C2: stance foot flat in swing (0: off)
+  swing_ankle_weight: 0              # γ per rad; not in Table C2: swing ankle at heel contact (0: off)

@@ -41,6 +41,9 @@ void visit_gait(V& v, gait::GaitSpec& g, gait::LegDescriptors& both) {
           "γ of that objective (per rad)");
   v.field("stance_foot_flat_weight", g.stance_foot_flat_weight, Unit::kNone, Range::non_negative(1e6),
           "not in Table C2: γ of a continuous objective keeping the stance foot flat in swing; 0: off");
+  v.field("swing_ankle_weight", g.swing_ankle_weight, Unit::kNone, Range::non_negative(1e6),
+          "not in Table C2: γ of an end-point objective on the swing ankle at heel contact (reference "
+          "swing_ankle_at_contact); 0: off");
 }
 
 template <class V>

@@ -89,6 +89,10 @@ struct GaitSpec {
   // force limits only guard points in contact, so a stance toe that lifts is unprotected
   // and the stance ankle becomes a lever for the swing objectives. 0 disables it.
   double stance_foot_flat_weight = 0.0;
+  // Not in Table C2: an end-point objective on the swing ankle at heel contact, reference
+  // swing_ankle_at_contact_rad (the App. B posture): how flat the foot lands decides how
+  // hard its ball slaps down after heel strike. 0 disables it.
+  double swing_ankle_weight = 0.0;
   PhaseSpec swing;
   PhaseSpec push_off;
 };

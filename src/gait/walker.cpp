@@ -195,6 +195,16 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       p.outputs.push_back(resolve(o.output, roles));
       p.objectives.push_back(so);
     }
+    if (phase == Phase::kSwing && gait.swing_ankle_weight > 0.0) {
+      OutputSpec spec;
+      parse_output_name("swing_ankle_dorsiflexion", spec);
+      SampleObjective so;
+      so.weight = gait.swing_ankle_weight;
+      so.end_point = true;
+      so.reference = gait.swing_ankle_at_contact_rad;
+      p.outputs.push_back(resolve(spec, roles));
+      p.objectives.push_back(so);
+    }
     if (phase == Phase::kSwing && gait.stance_foot_flat_weight > 0.0) {
       OutputSpec spec;
       parse_output_name("stance_foot_angle", spec);
