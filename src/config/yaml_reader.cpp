@@ -1,6 +1,8 @@
 #include "config/yaml_reader.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include <cctype>
 #include <cerrno>
@@ -121,9 +123,25 @@ std::vector<std::string> split_key(const std::string& key, const std::string& ar
   return path;
 }
 
+// Bounds on an override value's maps, far beyond any config key (the deepest is four keys,
+// the whole config a few hundred). An alias can make the value a cycle (`{a: &x {b: *x}}`)
+// or repeat a map exponentially often, so without them flatten would not end.
+constexpr std::size_t kMaxOverrideDepth = 16;
+constexpr std::size_t kMaxOverrideLeaves = 1000;
+
 // Leaves of an override value: a non-empty map contributes each of its keys, recursively.
 void flatten(const YAML::Node& value, std::vector<std::string> path, const std::string& arg,
              std::vector<std::pair<std::vector<std::string>, YAML::Node>>& leaves) {
+  if (path.size() > kMaxOverrideDepth)
+    throw ConfigError("--set " + arg, dotted(path),
+                      fmt::format("maps nested more than {} keys deep (a recursive alias?); no "
+                                  "config key is that deep",
+                                  kMaxOverrideDepth));
+  if (leaves.size() >= kMaxOverrideLeaves)
+    throw ConfigError("--set " + arg, "",
+                      fmt::format("sets more than {} keys (an alias repeating a map?); the whole "
+                                  "config has fewer",
+                                  kMaxOverrideLeaves));
   if (!value.IsMap() || value.size() == 0) {
     leaves.emplace_back(std::move(path), value);
     return;
@@ -143,12 +161,66 @@ void flatten(const YAML::Node& value, std::vector<std::string> path, const std::
   }
 }
 
+// Where the documents of a YAML stream start and where their root nodes are, from the
+// parser's events. yaml-cpp 0.7's LoadAll loops forever, appending null documents until memory
+// runs out, when its parser stops at a token that cannot start a node (a stray ',', as in ",a"
+// or "x: 1\n...\n,"): it reports the same document again without consuming anything (yaml-cpp
+// issue #1040, fixed in 0.8.0 by PR #1319). parse_text counts the documents with this handler
+// instead, three at most: a document that starts where the previous one did is that stuck
+// parser, a syntax error.
+class DocumentMarks : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;  // OnDocumentStart
+  std::vector<YAML::Mark> roots;   // the root node of each document
+
+  void OnDocumentStart(const YAML::Mark& m) override {
+    starts.push_back(m);
+    want_root_ = true;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override {
+    node(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& m) {
+    if (want_root_) roots.push_back(m);
+    want_root_ = false;
+  }
+  bool want_root_ = false;
+};
+
 Document parse_text(const std::string& text, const std::string& name) {
   Document doc;
   doc.origin.file = name;
-  std::vector<YAML::Node> docs;
+  DocumentMarks marks;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    // three documents at most: a second one is an error, unless it is the stuck parser's
+    // (the third then starts at the same place)
+    while (marks.starts.size() < 3 && parser.HandleNextDocument(marks)) {
+      const auto& s = marks.starts;
+      const std::size_t n = s.size();
+      if (n >= 2 && s[n - 1].pos == s[n - 2].pos) {
+        const std::size_t at = static_cast<std::size_t>(s[n - 1].pos);
+        throw ConfigError(fmt::format("{}:{}:{}", name, s[n - 1].line + 1, s[n - 1].column + 1), "",
+                          at < text.size() ? fmt::format("YAML syntax error: unexpected '{}'", text[at])
+                                           : std::string("YAML syntax error"));
+      }
+    }
+    if (!marks.starts.empty()) doc.root = YAML::Load(text);  // the first document only
   } catch (const YAML::ParserException& e) {
     const std::string where = e.mark.is_null()
                                   ? name
@@ -157,10 +229,9 @@ Document parse_text(const std::string& text, const std::string& name) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(name, "", std::string("YAML error: ") + e.what());
   }
-  if (docs.size() > 1)
-    throw ConfigError(doc.origin.where({}, docs[1].Mark()), "",
+  if (marks.starts.size() > 1)
+    throw ConfigError(doc.origin.where({}, marks.roots.size() > 1 ? marks.roots[1] : marks.starts[1]), "",
                       "a second YAML document (after ---); a config file holds one");
-  doc.root = docs.empty() ? YAML::Node() : docs[0];
   if (!doc.root.IsNull() && !doc.root.IsMap())
     throw ConfigError(doc.origin.where({}, doc.root.Mark()), "",
                       fmt::format("got {}; expected a map of sections (body, joints, ...)",
