@@ -1,0 +1,3 @@
+# not one of the choices
+initial_state:
+  posture: lying

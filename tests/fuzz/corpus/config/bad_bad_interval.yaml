@@ -1,0 +1,4 @@
+# range with min >= max
+joints:
+  right_hip:
+    range: [120, -30]

@@ -1,0 +1,3 @@
+# a number where a section is expected
+joints:
+  left_knee: 5

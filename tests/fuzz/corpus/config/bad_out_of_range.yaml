@@ -1,0 +1,4 @@
+# an out-of-range value
+joints:
+  left_knee:
+    stiffness: -5

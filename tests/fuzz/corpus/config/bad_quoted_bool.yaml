@@ -1,0 +1,3 @@
+# a quoted string where a bool is expected
+contact:
+  enabled: "true"

@@ -1,0 +1,4 @@
+# unknown section, nothing close
+body:
+  mass: 80
+weather: sunny

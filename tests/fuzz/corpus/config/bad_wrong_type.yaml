@@ -1,0 +1,3 @@
+# a string where a number is expected
+body:
+  mass: heavy

@@ -1,0 +1,2 @@
+body: &b
+  segments: *b

@@ -1,0 +1,4 @@
+body: |
+  mass: 70
+ground: >
+  slope

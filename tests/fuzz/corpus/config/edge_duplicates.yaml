@@ -1,0 +1,4 @@
+body:
+  mass: 70
+  mass: 71
+body: {}

@@ -1,0 +1,2 @@
+body.mass=70
+gait={cycles: 3}

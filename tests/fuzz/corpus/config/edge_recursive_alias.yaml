@@ -1,0 +1,2 @@
+#set body={a: &x {b: *x}}
+body: &x {segments: {trunk: *x}}

@@ -1,0 +1,3 @@
+base: ../tests/data/sweep/base.yaml
+base: x
+grid: {}
