@@ -47,14 +47,15 @@ struct Objective {
   bool end_point = false;      // false: continuous
 };
 
-// A constraint on an output over the horizon (Eq. 16); ±inf = absent. With active_fraction
-// < 1 the limit holds only for predicted samples in the first active_fraction of the phase's
-// planned duration (a swing-foot clearance limit must let the foot come down for heel
-// contact).
+// A constraint on an output over the horizon (Eq. 16); ±inf = absent. The limit holds only
+// for predicted samples between start_fraction and active_fraction of the phase's planned
+// duration (a swing-foot clearance limit must start after toe-off and let the foot come down
+// for heel contact); 0 and 1: the whole horizon.
 struct OutputLimit {
   OutputSpec output;
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
+  double start_fraction = 0.0;
   double active_fraction = 1.0;
 };
 

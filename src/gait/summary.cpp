@@ -114,7 +114,7 @@ GaitSummary summarize(const model::Model& m, const WalkResult& r) {
   // phase that contains its midpoint)
   const auto& tr = r.trajectory;
   auto power = [&](std::size_t i, int j, bool active) {
-    std::array<double, model::kNq> qd = tr.qd[i];
+    const auto& qd = tr.qd[i];
     const double thd = qd[model::angle_coord(model::kJointDistal[j])] - qd[model::angle_coord(model::kJointProximal[j])];
     return (active ? tr.u_Nm[i][j] : tr.joint_moment_Nm[i][j]) * thd;
   };

@@ -62,9 +62,6 @@ std::string fall_check(const model::Model& m, const plant::PlantState& s, const 
   return {};
 }
 
-double com_x(const model::Model& m, const plant::PlantState& s) {
-  return model::com_position(m, s.x.head<kNq>()).x();
-}
 
 }  // namespace
 
@@ -158,11 +155,11 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     if (d.push_off_speed_m_per_s) {
       speed_ref = *d.push_off_speed_m_per_s;
     } else {
-      const LegDescriptors& next = gait.leg[swing];  // the back leg takes the next step
+      // the back leg also takes the next step: its S and T give the push-off speed
       const SwingStart ss = swing_start_predicted_at_toe_off(m, st.s.x.head<kNq>(), st.s.x.tail<kNq>(), stance,
                                                              gait.double_support_time_s);
       const Reconstruction r =
-          reconstruct_push_off_speed(m, ss, contact_posture(), *next.step_length_m, *next.step_time_s);
+          reconstruct_push_off_speed(m, ss, contact_posture(), *d.step_length_m, *d.step_time_s);
       if (!r.ok) {
         res.status = "fell";
         res.message = "no push-off speed reconstructs the commanded step at t = " + std::to_string(st.s.t_s) +
@@ -175,9 +172,27 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     return true;
   };
 
+  // The swing phase's limits with the swing-foot clearance (ControllerSpec) added.
+  PhaseSpec swing_spec = gait.swing;
+  if (ctrl.clearance_m > 0.0) {
+    for (const char* name : {"swing_heel_height", "swing_ball_height"}) {
+      OutputLimit l;
+      parse_output_name(name, l.output);
+      l.min = ctrl.clearance_m;
+      l.start_fraction = ctrl.clearance_start_fraction;
+      l.active_fraction = ctrl.clearance_active_fraction;
+      swing_spec.limits.push_back(l);
+    }
+  }
+  // The outputs of the optional objectives beyond Table C2 (gait_spec.hpp).
+  OutputSpec swing_ankle_spec, stance_foot_spec, back_knee_spec;
+  parse_output_name("swing_ankle_dorsiflexion", swing_ankle_spec);
+  parse_output_name("stance_foot_angle", stance_foot_spec);
+  parse_output_name("back_knee_flexion", back_knee_spec);
+
   // Objectives of this sample.
   auto build_problem = [&](SampleProblem& p) {
-    const PhaseSpec& ps = (phase == Phase::kSwing) ? gait.swing : gait.push_off;
+    const PhaseSpec& ps = (phase == Phase::kSwing) ? swing_spec : gait.push_off;
     Roles roles;
     roles.swing_or_back = swing;
     roles.stance_or_front = stance;
@@ -195,36 +210,20 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       p.outputs.push_back(resolve(o.output, roles));
       p.objectives.push_back(so);
     }
-    if (phase == Phase::kSwing && gait.swing_ankle_weight > 0.0) {
-      OutputSpec spec;
-      parse_output_name("swing_ankle_dorsiflexion", spec);
+    auto add_objective = [&](const OutputSpec& spec, double reference, double weight, bool end_point) {
       SampleObjective so;
-      so.weight = gait.swing_ankle_weight;
-      so.end_point = true;
-      so.reference = gait.swing_ankle_at_contact_rad;
+      so.weight = weight;
+      so.end_point = end_point;
+      so.reference = reference;
       p.outputs.push_back(resolve(spec, roles));
       p.objectives.push_back(so);
-    }
-    if (phase == Phase::kSwing && gait.stance_foot_flat_weight > 0.0) {
-      OutputSpec spec;
-      parse_output_name("stance_foot_angle", spec);
-      SampleObjective so;
-      so.weight = gait.stance_foot_flat_weight;
-      so.end_point = false;
-      so.reference = std::atan(m.ground.slope);
-      p.outputs.push_back(resolve(spec, roles));
-      p.objectives.push_back(so);
-    }
-    if (phase != Phase::kSwing && gait.back_knee_flexion_at_toe_off_rad > 0.0) {
-      OutputSpec spec;
-      parse_output_name("back_knee_flexion", spec);
-      SampleObjective so;
-      so.weight = gait.back_knee_weight;
-      so.end_point = true;
-      so.reference = gait.back_knee_flexion_at_toe_off_rad;
-      p.outputs.push_back(resolve(spec, roles));
-      p.objectives.push_back(so);
-    }
+    };
+    if (phase == Phase::kSwing && gait.swing_ankle_weight > 0.0)
+      add_objective(swing_ankle_spec, gait.swing_ankle_at_contact_rad, gait.swing_ankle_weight, true);
+    if (phase == Phase::kSwing && gait.stance_foot_flat_weight > 0.0)
+      add_objective(stance_foot_spec, std::atan(m.ground.slope), gait.stance_foot_flat_weight, false);
+    if (phase != Phase::kSwing && gait.back_knee_flexion_at_toe_off_rad > 0.0)
+      add_objective(back_knee_spec, gait.back_knee_flexion_at_toe_off_rad, gait.back_knee_weight, true);
     for (const OutputLimit& l : ps.limits) {
       const ResolvedOutput r = resolve(l.output, roles);
       if (r.quantity == Quantity::kNormalForce && st.s.contact.mode[r.index] == ContactMode::kAir) continue;
@@ -232,29 +231,15 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       so.weight = 0.0;
       so.y_min = l.min;
       so.y_max = l.max;
-      if (l.active_fraction < 1.0) {
-        so.limit_samples = static_cast<int>(std::floor(l.active_fraction * planned_samples)) - samples_in_phase;
-        if (so.limit_samples <= 0) continue;  // released
+      if (l.active_fraction < 1.0 || l.start_fraction > 0.0) {
+        const int until = static_cast<int>(std::floor(l.active_fraction * planned_samples)) - samples_in_phase;
+        const int from = static_cast<int>(std::ceil(l.start_fraction * planned_samples)) - samples_in_phase;
+        if (until <= 0 || until < from) continue;  // outside its window for the whole horizon
+        so.limit_samples = until;
+        so.limit_from = std::max(1, from);
       }
       p.outputs.push_back(r);
       p.objectives.push_back(so);
-    }
-    if (phase == Phase::kSwing && ctrl.clearance_m > 0.0) {
-      const int until = static_cast<int>(std::floor(ctrl.clearance_active_fraction * planned_samples)) - samples_in_phase;
-      const int from = static_cast<int>(std::ceil(ctrl.clearance_start_fraction * planned_samples)) - samples_in_phase;
-      if (until > 0 && until >= from) {
-        for (int point : {model::heel_of(swing), model::ball_of(swing)}) {
-          ResolvedOutput r;
-          r.quantity = Quantity::kPointHeight;
-          r.index = point;
-          SampleObjective so;
-          so.y_min = ctrl.clearance_m;
-          so.limit_samples = until;
-          so.limit_from = std::max(1, from);
-          p.outputs.push_back(r);
-          p.objectives.push_back(so);
-        }
-      }
     }
     if (ctrl.stance_force_limits) {
       auto add_force = [&](int point) {
@@ -314,7 +299,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     const auto t_plant = clock::now();
     const double t_end = st.s.t_s + dt;
     bool failed = false;
-    bool heel_contact = false, stuck = false, toe_off = false;
+    bool heel_contact = false, stuck = false;
     double t_event_hc = 0.0;
     double step_len_at_hc = 0.0;
     while (st.s.t_s < t_end - 1e-12) {
@@ -372,7 +357,6 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     if (!stuck && phase == Phase::kDoubleSupport) {
       const bool back_off = !foot_in_contact(st.s, swing);
       if (back_off || samples_in_phase >= planned_samples) {
-        toe_off = true;
         if (!res.steps.empty()) {
           res.steps.back().t_next_toe_off_s = st.s.t_s;
           res.steps.back().complete = true;
@@ -385,7 +369,6 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
         }
       }
     }
-    (void)toe_off;
     const std::string fell = fall_check(m, st.s, settings);
     res.timing.bookkeeping_s += std::chrono::duration<double>(clock::now() - t_book).count();
     if (!fell.empty()) {
@@ -401,7 +384,6 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   }
   res.t_end_s = st.s.t_s;
   res.cpu_seconds = thread_cpu_seconds() - cpu0;
-  (void)com_x;
   return res;
 }
 
