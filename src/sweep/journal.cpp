@@ -250,16 +250,28 @@ void lock(int fd, const std::string& path) {
 }
 }  // namespace
 
+std::string journal_new_path(const std::string& path) { return path + ".new"; }
+
 Journal Journal::create(const std::string& path, const JournalHeader& h) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw JournalError(fmt::format("cannot create the journal '{}': {}", path, errno_text()));
+  // The journal appears under its name only with its header durable and its lock held: it is
+  // written as PATH.new (locked, so two creators cannot share it), then hard-linked to PATH
+  // (link() refuses an existing PATH, atomically) and PATH.new unlinked. A kill before the
+  // link leaves no journal (PATH.new is reused, truncated, next time); after it, a valid one.
+  const std::string tmp = journal_new_path(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw JournalError(fmt::format("cannot create the journal '{}': {}", tmp, errno_text()));
   lock(fd, path);
   Journal j;
   j.fd_ = fd;
   j.path_ = path;
+  if (::ftruncate(fd, 0) != 0)
+    throw JournalError(fmt::format("cannot create the journal '{}': {}", tmp, errno_text()));
   j.append(kHeader, encode_header(h));
+  if (::link(tmp.c_str(), path.c_str()) != 0)
+    throw JournalError(fmt::format("cannot create the journal '{}': {}", path, errno_text()));
+  ::unlink(tmp.c_str());
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (!store::fsync_dir(dir.string()))
+  if (!store::fsync_dir(dir.empty() ? "." : dir.string()))
     throw JournalError(fmt::format("cannot fsync the directory of '{}': {}", path, errno_text()));
   return j;
 }
@@ -313,15 +325,27 @@ void Journal::append_invocation(const JournalInvocation& v) {
   append(kInvocation, b);
 }
 
-void Journal::append_point(std::uint64_t index, std::uint32_t invocation, const store::PointResult& r) {
+std::string encode_point(const JournalPoint& p) {
   std::string b;
-  put_u64(b, index);
-  put_u32(b, invocation);
-  put_u8(b, static_cast<std::uint8_t>(static_cast<std::int8_t>(r.status)));
-  put_u32(b, static_cast<std::uint32_t>(r.figures.size()));
-  for (double x : r.figures) put_f64(b, x);
-  put_str(b, r.message);
-  append(kPoint, b);
+  put_u64(b, p.index);
+  put_u32(b, p.invocation);
+  put_u8(b, static_cast<std::uint8_t>(static_cast<std::int8_t>(p.result.status)));
+  put_u32(b, static_cast<std::uint32_t>(p.result.figures.size()));
+  for (double x : p.result.figures) put_f64(b, x);
+  put_str(b, p.result.message);
+  return b;
+}
+
+bool decode_point(const std::string& bytes, JournalPoint& p) {
+  return decode_point(Reader{reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, p);
+}
+
+void Journal::append_point(std::uint64_t index, std::uint32_t invocation, const store::PointResult& r) {
+  JournalPoint p;
+  p.index = index;
+  p.invocation = invocation;
+  p.result = r;
+  append(kPoint, encode_point(p));
 }
 
 }  // namespace biped::sweep

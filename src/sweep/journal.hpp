@@ -69,8 +69,17 @@ struct JournalContents {
   std::uint64_t file_bytes = 0;      // size of the file; more than valid_bytes: a tail dropped
 };
 
+// Where Journal::create writes the header before linking the journal into place (PATH.new).
+std::string journal_new_path(const std::string& path);
+
 // CRC-32 (IEEE), continuing from crc (start with 0).
 std::uint32_t crc32(const void* data, std::size_t n, std::uint32_t crc = 0);
+
+// A point record's payload (type 3 above) and back: the bytes an MPI worker sends rank 0 for a
+// finished point (mpi/sweep_mpi.hpp), so that the result journaled there is the worker's bit
+// for bit. decode: false when the bytes are not one well-formed point payload.
+std::string encode_point(const JournalPoint& p);
+bool decode_point(const std::string& bytes, JournalPoint& p);
 
 // Reads a journal. Throws JournalError when it cannot be read or does not start with a valid
 // header record.
@@ -86,7 +95,9 @@ class Journal {
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
 
-  // A new journal at path (refused if it exists) holding the header record.
+  // A new journal at path (refused if it exists) holding the header record; it appears under
+  // its name complete (written as journal_new_path(path), then linked), so a kill never
+  // leaves a journal without a header.
   static Journal create(const std::string& path, const JournalHeader& h);
   // An existing journal: locked, read into `contents`, cut back to its valid records.
   static Journal open_resume(const std::string& path, JournalContents& contents);

@@ -186,6 +186,27 @@ TEST(SweepJournal, ASecondWriterIsLockedOut) {
   EXPECT_THROW(Journal::create(p, header()), JournalError);
 }
 
+// The point payload an MPI worker sends rank 0 (sweep::encode_point) reads back bit for bit,
+// and a payload cut short or with bytes to spare is refused.
+TEST(SweepJournal, PointPayloadRoundTrip) {
+  for (int k : {0, 1, 2}) {
+    biped::sweep::JournalPoint a;
+    a.index = 1000u + static_cast<std::uint64_t>(k);
+    a.invocation = 3;
+    a.result = result(k);
+    const std::string b = biped::sweep::encode_point(a);
+    biped::sweep::JournalPoint c;
+    ASSERT_TRUE(biped::sweep::decode_point(b, c)) << k;
+    EXPECT_EQ(c.index, a.index);
+    EXPECT_EQ(c.invocation, 3u);
+    expect_same(c.result, a.result);
+    biped::sweep::JournalPoint x;
+    EXPECT_FALSE(biped::sweep::decode_point(b.substr(0, b.size() - 1), x));
+    EXPECT_FALSE(biped::sweep::decode_point(b + "x", x));
+    EXPECT_FALSE(biped::sweep::decode_point("", x));
+  }
+}
+
 TEST(SweepJournal, Crc32KnownValue) {
   // the check value of CRC-32/ISO-HDLC
   EXPECT_EQ(biped::sweep::crc32("123456789", 9), 0xCBF43926u);
