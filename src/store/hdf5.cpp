@@ -861,6 +861,29 @@ void File::close() {
   if (id_.close() < 0) c.fail_hdf5("H5Fclose");
 }
 
+File File::in_memory(const std::string& name) {
+  quiet_hdf5();
+  const Ctx c{name, "/", ""};
+  PropertyListId fapl(c.id(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"));
+  c.ok(H5Pset_fapl_core(fapl.get(), 1 << 20, /*backing_store=*/0), "H5Pset_fapl_core");
+  File f;
+  f.file_path_ = name;
+  f.path_ = "/";
+  f.mode_ = FileMode::kCreateTruncate;
+  f.id_ = FileId(c.id(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "H5Fcreate"));
+  return f;
+}
+
+std::string File::image() const {
+  const Ctx c{file_path_, "/", ""};
+  c.ok(H5Fflush(id(), H5F_SCOPE_GLOBAL), "H5Fflush");
+  const ssize_t n = H5Fget_file_image(id(), nullptr, 0);
+  if (n < 0) c.fail_hdf5("H5Fget_file_image");
+  std::string bytes(static_cast<std::size_t>(n), '\0');
+  if (H5Fget_file_image(id(), bytes.data(), bytes.size()) != n) c.fail_hdf5("H5Fget_file_image");
+  return bytes;
+}
+
 bool File::is_hdf5(const std::string& path) {
   quiet_hdf5();
   std::error_code ec;

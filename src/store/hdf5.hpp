@@ -285,6 +285,13 @@ class File : public Location {
   void close();
   // True if path names an existing HDF5 file (false for a missing or non-HDF5 file).
   static bool is_hdf5(const std::string& path);
+  // A new file held in memory only (HDF5's core driver, no backing store); `name` is for
+  // messages. Its bytes, image(), are written by the caller: a full disk is then a failed
+  // write() of ours, not a failed H5Fclose (HDF5 1.10 keeps such a file half-closed and
+  // crashes in its exit handler).
+  static File in_memory(const std::string& name);
+  // The bytes of the file as it stands (flushed first): an HDF5 file image.
+  std::string image() const;
 
  private:
   FileId id_;

@@ -322,6 +322,30 @@ bool fsync_dir(const std::string& dir) {
 
 namespace {
 // tmp → fsync → rename → fsync(dir)
+// Writes bytes to path (created or truncated); the data are made durable by commit_tmp.
+void write_bytes(const std::string& path, const std::string& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw StoreError(fmt::format("store: cannot create '{}': {}", path, std::strerror(errno)));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      ::unlink(path.c_str());
+      throw StoreError(fmt::format("store: cannot write '{}' ({} of {} bytes written): {}", path, done, bytes.size(),
+                                   std::strerror(err)));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(path.c_str());
+    throw StoreError(fmt::format("store: cannot write '{}': {}", path, std::strerror(err)));
+  }
+}
+
 void commit_tmp(const std::string& tmp, const std::string& path) {
   if (!fsync_path(tmp))
     throw StoreError(fmt::format("store: fsync of '{}' failed: {}", tmp, std::strerror(errno)));
@@ -336,7 +360,19 @@ void commit_tmp(const std::string& tmp, const std::string& path) {
 void write_sweep_file(const std::string& path, const SweepFileContent& c,
                       const std::vector<std::pair<std::size_t, std::string>>& run_files) {
   const std::string tmp = path + ".tmp";
-  {
+  if (run_files.empty()) {
+    // built in memory and written with write(): a full disk is an error here, never a
+    // half-closed HDF5 file (see File::in_memory)
+    std::string bytes;
+    {
+      File f = File::in_memory(tmp);
+      write_content(f, c);
+      bytes = f.image();
+      f.close();
+    }
+    write_bytes(tmp, bytes);
+  } else {
+    // the runs copied in can be large: written by HDF5 directly
     File f(tmp, FileMode::kCreateTruncate);
     write_content(f, c);
     copy_runs(f, run_files);

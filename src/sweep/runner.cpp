@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <mutex>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -139,6 +140,14 @@ PointResult run_point(const config::RunConfig& c, const std::string& trajectory_
     const gait::WalkResult w = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
     const gait::GaitSummary s = gait::summarize(c.model, w);
     r = store::point_result(w, s);
+    if (r.status != PointStatus::kWalked) {
+      // samples whose QP was not solved (or whose prediction failed) held their inputs: say so
+      std::size_t held = 0;
+      for (const auto& x : w.samples) held += x.sample_status != 0;
+      if (held > 0)
+        r.message += fmt::format("{}inputs held (QP not solved) at {} of {} samples", r.message.empty() ? "" : "; ",
+                                 held, w.samples.size());
+    }
     if (!trajectory_path.empty()) {
       try {
         store::write_point_run_file(trajectory_path, w, s);
@@ -151,6 +160,36 @@ PointResult run_point(const config::RunConfig& c, const std::string& trajectory_
     r.status = PointStatus::kFailed;
     r.message = std::string("exception: ") + e.what();
     r.figures[static_cast<std::size_t>(store::point_figure_index("cpu_seconds"))] = thread_cpu_s() - cpu0;
+  } catch (...) {
+    r = PointResult{};
+    r.status = PointStatus::kFailed;
+    r.message = "exception: not a std::exception";
+    r.figures[static_cast<std::size_t>(store::point_figure_index("cpu_seconds"))] = thread_cpu_s() - cpu0;
+  }
+  if (r.message.size() > kMaxMessage) r.message = r.message.substr(0, kMaxMessage - 3) + "...";
+  return r;
+}
+
+PointResult compute_point(const SweepSpec& spec, std::size_t p, const std::string& output, const PointRunner& runner) {
+  PointResult r;
+  // nothing may leave this block: an exception out of an OpenMP region ends the process
+  try {
+    const config::RunConfig c = spec.point_config(p);
+    const std::string traj =
+        spec.store_trajectories ? (fs::path(runs_dir(output)) / (std::to_string(p) + ".h5")).string() : "";
+    r = runner ? runner(p, c, traj) : run_point(c, traj);
+    if (r.status == PointStatus::kNotRun) {  // a runner's bug: journaled as not run, it would never finish
+      r.status = PointStatus::kFailed;
+      r.message = "the point runner returned no status" + (r.message.empty() ? "" : ": " + r.message);
+    }
+  } catch (const std::exception& e) {  // run_point catches its own; a config error is not expected either
+    r = PointResult{};
+    r.status = PointStatus::kFailed;
+    r.message = std::string("exception: ") + e.what();
+  } catch (...) {
+    r = PointResult{};
+    r.status = PointStatus::kFailed;
+    r.message = "exception: not a std::exception";
   }
   if (r.message.size() > kMaxMessage) r.message = r.message.substr(0, kMaxMessage - 3) + "...";
   return r;
@@ -179,7 +218,10 @@ RunReport run_sweep(const SweepSpec& spec, const RunOptions& o) {
   {
     const fs::path dir = fs::path(o.output).has_parent_path() ? fs::path(o.output).parent_path() : fs::path(".");
     if (!fs::is_directory(dir, ec))
-      throw SweepInputError(fmt::format("cannot create '{}': the directory '{}' does not exist", o.output, dir.string()));
+      throw SweepInputError(fmt::format("cannot create '{}': '{}' {}", o.output, dir.string(),
+                                        fs::exists(dir, ec) ? "is not a directory" : "does not exist"));
+    if (fs::is_directory(o.output, ec))
+      throw SweepInputError(fmt::format("cannot write '{}': it is a directory", o.output));
     if (::access(dir.c_str(), W_OK) != 0)
       throw SweepInputError(fmt::format("cannot create '{}': no permission to write in '{}'", o.output, dir.string()));
   }
@@ -257,11 +299,8 @@ RunReport run_sweep(const SweepSpec& spec, const RunOptions& o) {
     note(o.log, fmt::format("'{}' is complete: nothing to compute", o.output));
     return rep;
   } else {
-    // a fresh sweep (left-overs of a removed one go first)
-    fs::remove(o.output + ".tmp", ec);
-    fs::remove_all(rdir, ec);
-    if (spec.store_trajectories && !fs::create_directories(rdir, ec))
-      throw SweepInputError(fmt::format("cannot create '{}': {}", rdir, ec ? ec.message() : "it exists"));
+    // a fresh sweep: the journal first (it is the lock), then the left-overs of a removed
+    // sweep go (never those of a sweep that is starting beside this one: it holds the journal)
     JournalHeader h;
     h.sweep_hash = spec.hash;
     h.points = n;
@@ -273,6 +312,14 @@ RunReport run_sweep(const SweepSpec& spec, const RunOptions& o) {
       journal = Journal::create(jpath, h);
     } catch (const JournalError& e) {
       throw SweepInputError(e.what());
+    }
+    fs::remove(o.output + ".tmp", ec);
+    fs::remove_all(rdir, ec);
+    if (spec.store_trajectories && !fs::create_directories(rdir, ec)) {
+      const std::string why = ec ? ec.message() : "it exists";
+      journal.close();
+      fs::remove(jpath, ec);
+      throw SweepInputError(fmt::format("cannot create '{}': {}", rdir, why));
     }
   }
 
@@ -287,7 +334,7 @@ RunReport run_sweep(const SweepSpec& spec, const RunOptions& o) {
   me.number = static_cast<std::int64_t>(invocations.size());
   me.started_utc = store::utc_now_iso8601();
   me.command = o.command;
-  me.threads = rep.threads;
+  me.threads = rep.threads + o.remote_threads;
   me.resumed = journal_exists;
   store::SweepFileContent frame = file_frame(spec, created_utc, o.command);
   if (spec.store_trajectories) frame.runs_pending = fs::path(rdir).filename().string();
@@ -330,47 +377,48 @@ RunReport run_sweep(const SweepSpec& spec, const RunOptions& o) {
   Progress progress(n, rep.already_done, rep.fell, rep.failed, o.progress, o.progress_terminal);
   auto last_snapshot = clock::now();
   const long ntodo = static_cast<long>(todo.size());
-  if (!stop.load()) {
+  std::mutex writer;
+  auto deliver = [&](std::size_t p, PointResult&& r) {
+    std::lock_guard<std::mutex> lock(writer);
+    if (stop.load()) return false;
+    try {
+      journal.append_point(p, static_cast<std::uint32_t>(me.number), r);
+      rep.cpu_seconds += r.figure("cpu_seconds");
+      results[p] = std::move(r);
+      ++rep.computed;
+      ++invocations.back().points_computed;
+      progress.point_done(results[p].status == PointStatus::kFell, results[p].status == PointStatus::kFailed);
+      const auto now = clock::now();
+      if (std::chrono::duration<double>(now - last_snapshot).count() >= o.snapshot_interval_s &&
+          rep.computed < todo.size()) {
+        try {
+          snapshot("running");
+        } catch (const store::StoreError& e) {
+          note(o.log, fmt::format("warning: snapshot of '{}' failed (the journal has the results): {}",
+                                  o.output, e.what()));
+        }
+        last_snapshot = now;
+      }
+    } catch (const JournalError& e) {
+      rep.error = e.what();
+      stop.store(true);
+    }
+    return !stop.load();
+  };
+  if (!stop.load() && o.executor) {
+    try {
+      o.executor(todo, rep.threads, deliver);
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(writer);
+      if (rep.error.empty()) rep.error = e.what();
+      stop.store(true);
+    }
+  } else if (!stop.load()) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(rep.threads)
     for (long k = 0; k < ntodo; ++k) {
       if (stop.load()) continue;
       const std::size_t p = todo[static_cast<std::size_t>(k)];
-      PointResult r;
-      try {
-        const config::RunConfig c = spec.point_config(p);
-        r = run_point(c, spec.store_trajectories ? (fs::path(rdir) / (std::to_string(p) + ".h5")).string() : "");
-      } catch (const std::exception& e) {  // not expected: every config was loaded before
-        r = PointResult{};
-        r.status = PointStatus::kFailed;
-        r.message = std::string("exception: ") + e.what();
-      }
-#pragma omp critical(biped_sweep_writer)
-      {
-        if (!stop.load()) {
-          try {
-            journal.append_point(p, static_cast<std::uint32_t>(me.number), r);
-            rep.cpu_seconds += r.figure("cpu_seconds");
-            results[p] = std::move(r);
-            ++rep.computed;
-            ++invocations.back().points_computed;
-            progress.point_done(results[p].status == PointStatus::kFell, results[p].status == PointStatus::kFailed);
-            const auto now = clock::now();
-            if (std::chrono::duration<double>(now - last_snapshot).count() >= o.snapshot_interval_s &&
-                rep.computed < todo.size()) {
-              try {
-                snapshot("running");
-              } catch (const store::StoreError& e) {
-                note(o.log, fmt::format("warning: snapshot of '{}' failed (the journal has the results): {}",
-                                        o.output, e.what()));
-              }
-              last_snapshot = now;
-            }
-          } catch (const JournalError& e) {
-            rep.error = e.what();
-            stop.store(true);
-          }
-        }
-      }
+      deliver(p, compute_point(spec, p, o.output, o.point_runner));  // neither throws
     }
   }
   progress.finish();
@@ -395,6 +443,7 @@ RunReport run_sweep(const SweepSpec& spec, const RunOptions& o) {
       store::write_sweep_file(o.output, c, run_files);
       // the final file is durable: the journal and the per-point runs are no longer needed
       fs::remove(jpath, ec);
+      fs::remove(journal_new_path(jpath), ec);  // left by a kill inside Journal::create, if any
       journal.close();
       fs::remove_all(rdir, ec);
       rep.complete = true;

@@ -16,17 +16,20 @@
 //      CVODE memory and QP workspace (all inside gait::walk); no state shared but the
 //      read-only spec. A point that falls or fails is a result with its status and message;
 //      an exception out of a run is caught and becomes status "failed" with its text.
-//   4. one writer at a time (an OpenMP critical section): store the result in the table
-//      indexed by point, append its journal record (fdatasync), update the progress line and,
-//      at most every snapshot_interval_s, rewrite OUT.h5 from the table (atomically)
+//   4. one writer at a time (a mutex; in the MPI build rank 0 also hands it the other ranks'
+//      results): store the result in the table indexed by point, append its journal record
+//      (fdatasync), update the progress line and, at most every snapshot_interval_s, rewrite
+//      OUT.h5 from the table (atomically)
 //   5. the final file (trajectories copied in), then the journal and OUT.h5.runs/ removed
 // Results do not depend on the number of threads nor on the finishing order: each point is
 // a pure function of its config (Eigen is kept single-threaded inside a sweep, so a product
 // is computed the same way whatever the team size), and the file is written by point index.
 #include <cstddef>
 #include <cstdio>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "config/run_config.hpp"
 #include "store/sweep_file.hpp"
@@ -41,6 +44,26 @@ class SweepInputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// How one point is computed: (point index, its config, trajectory path or "") -> result.
+// run_point below by default; a parameter, not a global, so that a test can make a point
+// throw, fail or block (tests/sweep/test_sweep_faults.cpp). Whatever it throws (std::exception
+// or not) becomes status failed with a message; a result left "not run" becomes failed too.
+using PointRunner =
+    std::function<store::PointResult(std::size_t point, const config::RunConfig& c, const std::string& trajectory_path)>;
+
+// Where a finished point goes (for a PointExecutor): run_sweep journals it, stores it in the
+// table, the progress line and, when due, a snapshot. Thread-safe; false once the sweep has
+// stopped (a journal write failed): compute no more.
+using DeliverPoint = std::function<bool(std::size_t point, store::PointResult&& r)>;
+
+// Who computes the points (step 3): given the points still to do and this process's thread
+// count, computes each (with compute_point below, wherever it likes) and delivers it; returns
+// when all were delivered or deliver said stop. What it throws stops the sweep with its text as
+// RunReport::error. Empty: this process's OpenMP threads; the MPI build hands the points to
+// other ranks as well (mpi/sweep_mpi.hpp).
+using PointExecutor =
+    std::function<void(const std::vector<std::size_t>& todo, int threads, const DeliverPoint& deliver)>;
+
 struct RunOptions {
   std::string output;                 // OUT.h5
   int threads = 0;                    // OpenMP threads; 0: omp_get_max_threads()
@@ -50,6 +73,9 @@ struct RunOptions {
   std::FILE* progress = stderr;       // progress lines (nullptr: none)
   bool progress_terminal = false;     // one updating line (a terminal) instead of plain lines
   std::FILE* log = stderr;            // notes (what a resume found), nullptr: none
+  PointExecutor executor;             // empty: this process's OpenMP threads
+  int remote_threads = 0;             // compute threads of other processes (MPI ranks), for the record
+  PointRunner point_runner;           // empty: run_point
 };
 
 struct RunReport {
@@ -73,6 +99,12 @@ RunReport run_sweep(const SweepSpec& spec, const RunOptions& options);
 // One point: walk its config and summarize. trajectory_path non-empty: the run is also
 // written there (store::write_point_run_file). Never throws: an exception is status failed.
 store::PointResult run_point(const config::RunConfig& c, const std::string& trajectory_path = "");
+
+// Point p of the sweep exactly as run_sweep computes it: its config, the run (runner, or
+// run_point when empty), its trajectory into OUT.h5.runs/<p>.h5 when the sweep stores them, the
+// message capped. Never throws: an exception is status failed.
+store::PointResult compute_point(const SweepSpec& spec, std::size_t p, const std::string& output,
+                                 const PointRunner& runner = {});
 
 std::string journal_path(const std::string& output);  // OUT.h5.journal
 std::string runs_dir(const std::string& output);      // OUT.h5.runs
