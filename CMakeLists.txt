@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(BIPED_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BIPED_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(BIPED_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(BIPED_MPI "biped sweep over MPI ranks (mpirun/srun -n N biped sweep ...; Debian's OpenMPI)" OFF)
 
 # Dependencies: Debian packages only, found with find_package (scripts/setup.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -56,6 +57,18 @@ add_executable(biped ${BIPED_APP_SOURCES})
 target_link_libraries(biped PRIVATE biped_core CLI11::CLI11)
 target_compile_options(biped PRIVATE ${BIPED_WARNINGS})
 
+# MPI sweeps (README "Sweeps over MPI"): src/mpi/ is built only with BIPED_MPI, into its own
+# library; the app sees BIPED_WITH_MPI. The default build needs no MPI.
+if(BIPED_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)  # the C API only (no deprecated C++ bindings)
+  file(GLOB BIPED_MPI_SOURCES CONFIGURE_DEPENDS src/mpi/*.cpp)
+  add_library(biped_mpi STATIC ${BIPED_MPI_SOURCES})
+  target_link_libraries(biped_mpi PUBLIC biped_core MPI::MPI_C)
+  target_compile_definitions(biped_mpi PUBLIC BIPED_WITH_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  target_compile_options(biped_mpi PRIVATE ${BIPED_WARNINGS})
+  target_link_libraries(biped PRIVATE biped_mpi)
+endif()
+
 if(BIPED_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -70,6 +83,13 @@ if(BIPED_BUILD_TESTS)
   # the figure script on a walking and a passive run (skips without Debian's numpy/h5py/matplotlib)
   add_test(NAME ScriptPlotGait COMMAND bash ${CMAKE_SOURCE_DIR}/tests/scripts/test_plot_gait.sh)
   set_tests_properties(ScriptPlotGait PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 300)
+  if(BIPED_MPI)
+    # mpirun -n 2 against the single-process sweep: the same /points bits, then a rank killed
+    # and --resume (tests/mpi/test_mpi_sweep.sh)
+    add_test(NAME MpiSweep COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi/test_mpi_sweep.sh)
+    set_tests_properties(MpiSweep PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 ENVIRONMENT
+      "BIPED_BINARY=$<TARGET_FILE:biped>;MPIEXEC=${MPIEXEC_EXECUTABLE};BIPED_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endif()
 endif()
 
 if(BIPED_BUILD_BENCH)

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs biped's Debian dependencies where any is missing (Debian 12; needs root or sudo).
 # Idempotent: does nothing when everything is already there.
+#
+#   scripts/setup.sh                       # what the default build needs
+#   scripts/setup.sh --mpi                 # and OpenMPI, for -DBIPED_MPI=ON (also: BIPED_MPI=1)
 set -euo pipefail
 
 PACKAGES=(
@@ -9,6 +12,9 @@ PACKAGES=(
   libomp-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev
   python3-numpy python3-h5py python3-matplotlib
 )
+if [ "${1:-}" = "--mpi" ] || [ "${BIPED_MPI:-0}" = "1" ]; then
+  PACKAGES+=(libopenmpi-dev openmpi-bin)  # README "Sweeps over MPI"
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

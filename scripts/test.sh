@@ -2,8 +2,11 @@
 # The README's test command: set up, build, run the whole CTest suite; then the fast tests
 # again under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test_sanitized.sh,
 # the `asan` preset in build-asan/). About 10 minutes from scratch on 2 cores.
+# build/ is the MPI build (OpenMPI installed, -DBIPED_MPI=ON: ctest's MpiSweep runs mpirun -n 2
+# against the single-process sweep), build-asan/ the default one without MPI: CI builds both
+# configurations and no third build dir.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+BIPED_MPI=1 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 bash scripts/test_sanitized.sh
