@@ -13,8 +13,9 @@
 // biped sweep ...` runs the same sweep over N ranks: every rank loads the sweep and checks that
 // it has the same one as rank 0 (hash, program commit); rank 0 runs steps 2-4 with its points
 // computed by its own threads and by the other ranks (mpi/sweep_mpi.hpp), the others compute;
-// every rank exits with rank 0's code. A world of one rank (started without a launcher) is the
-// plain sweep.
+// every rank exits with rank 0's code. Started without a process manager (no PMI_RANK or
+// PMIX_RANK in the environment, the interface mpirun, mpiexec and srun all use to tell a
+// process its rank) MPI is not initialized at all and it is the plain sweep.
 //
 // Exit codes (app/commands.hpp): 0 every point walked; 1 some points fell or failed (the file
 // is complete all the same), or the journal or the file could not be written (the sweep
@@ -24,6 +25,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -227,8 +229,19 @@ int run_ranks(const SweepArgs& a, const mpi::Session& s) {
 
 }  // namespace
 
+#ifdef BIPED_WITH_MPI
+// Started by an MPI process manager: it names the process's rank through PMI or PMIx. (An MPI
+// singleton init would need no launcher, but costs half a second and fails where PMIx cannot
+// make its shared-memory store, e.g. under a small `ulimit -f`.)
+bool launched_by_mpi() {
+  return std::getenv("PMIX_RANK") != nullptr || std::getenv("PMI_RANK") != nullptr ||
+         std::getenv("OMPI_COMM_WORLD_RANK") != nullptr;
+}
+#endif
+
 int run_sweep(const SweepArgs& a) {
 #ifdef BIPED_WITH_MPI
+  if (!launched_by_mpi()) return run_here(a);
   std::unique_ptr<mpi::Session> session;
   try {
     session = std::make_unique<mpi::Session>();
