@@ -13,9 +13,9 @@
 #   SweepRun.*        sweeps of walking points into HDF5 (20-40 s each under ASan)
 #   GaitWalk.*        walks the basic gait (QDMC every sample; 10 s)
 #   ScriptPlotGait    the Python figure script on two simulations (14 s; Python is unsanitized)
-# and one test that cannot work under ASan:
-#   LinearizeAutodiff.DoesNotAllocate   reads glibc's mallinfo2(), which does not see ASan's
-#                     allocator: its own probe sees 0 bytes and the test fails by design.
+#   ScriptKillTrial   the sweep killed 20 times (scripts/kill_trial.sh; minutes under ASan)
+# LinearizeAutodiff.DoesNotAllocate skips itself under ASan: it reads glibc's mallinfo2(),
+# which does not see ASan's allocator (its own probe would see 0 bytes).
 # The allocation-counting tests run as they are: test_qp.cpp's global operator new/delete
 # replacement works under ASan (it forwards to malloc/free, which ASan intercepts) and its
 # malloc/calloc/realloc interposition is compiled out (#if !__SANITIZE_ADDRESS__), so

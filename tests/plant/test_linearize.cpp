@@ -310,8 +310,23 @@ constexpr bool kHaveProbe = false;
 #endif
 }  // namespace
 
+// AddressSanitizer (GCC: __SANITIZE_ADDRESS__, clang: __has_feature) replaces malloc with its
+// own allocator, which glibc's mallinfo2() does not see: the probe would read 0 bytes.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kUnderAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kUnderAsan = true;
+#else
+constexpr bool kUnderAsan = false;
+#endif
+#else
+constexpr bool kUnderAsan = false;
+#endif
+
 TEST(LinearizeAutodiff, DoesNotAllocate) {
   if (!kHaveProbe) GTEST_SKIP() << "allocation probe needs glibc ≥ 2.33";
+  if (kUnderAsan) GTEST_SKIP() << "under AddressSanitizer: mallinfo2() does not see ASan's allocator";
   const model::Model m = model::default_model();
   std::mt19937 rng(1);
   const Point p = make_point(m, rng, Scenario::kMixed);
