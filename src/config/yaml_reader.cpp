@@ -1,5 +1,9 @@
 #include "config/yaml_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
@@ -263,19 +267,50 @@ std::string Origin::where(const std::vector<std::string>& path, const YAML::Mark
   return fmt::format("{}:{}:{}", file, mark.line + 1, mark.column + 1);
 }
 
-Document parse_yaml_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ConfigError(path, "", "cannot read the config file (it is a directory)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw ConfigError(path, "", fmt::format("cannot read the config file ({})", std::strerror(err)));
+bool read_text_file(const std::string& path, std::string& text, std::string& why) {
+  text.clear();
+  // O_NONBLOCK: opening a FIFO without a writer would wait; it is refused below instead
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    why = std::strerror(errno);
+    return false;
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(path, "", "cannot read the config file (read error)");
-  return parse_text(text.str(), path);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    why = std::strerror(errno);
+    ::close(fd);
+    return false;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    why = S_ISDIR(st.st_mode)    ? "it is a directory"
+          : S_ISFIFO(st.st_mode) ? "it is not a regular file (a FIFO)"
+          : S_ISCHR(st.st_mode)  ? "it is not a regular file (a character device)"
+          : S_ISBLK(st.st_mode)  ? "it is not a regular file (a block device)"
+          : S_ISSOCK(st.st_mode) ? "it is not a regular file (a socket)"
+                                 : "it is not a regular file";
+    ::close(fd);
+    return false;
+  }
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      why = std::string("read error: ") + std::strerror(errno);
+      ::close(fd);
+      return false;
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return true;
+}
+
+Document parse_yaml_file(const std::string& path) {
+  std::string text, why;
+  if (!read_text_file(path, text, why)) throw ConfigError(path, "", fmt::format("cannot read the config file ({})", why));
+  return parse_text(text, path);
 }
 
 Document parse_yaml_text(const std::string& text, const std::string& source_name) {
@@ -289,10 +324,21 @@ void apply_overrides(Document& doc, const std::vector<std::string>& overrides) {
     const std::string key = arg.substr(0, eq);
     const std::vector<std::string> path = split_key(key, arg);
     YAML::Node value;
+    const std::string text = arg.substr(eq + 1);
     try {
-      value = YAML::Load(arg.substr(eq + 1));
+      value = YAML::Load(text);
     } catch (const YAML::ParserException& e) {
       throw ConfigError("--set " + arg, key, "YAML syntax error in the value: " + e.msg);
+    }
+    if (value.IsNull()) {
+      // yaml-cpp reads a lone ',' (or ',,', ', ') as nothing: say what was written, not "null"
+      const auto b = text.find_first_not_of(" \t");
+      const std::string t = b == std::string::npos ? "" : text.substr(b, text.find_last_not_of(" \t") - b + 1);
+      if (!t.empty() && t != "~" && t != "null" && t != "Null" && t != "NULL" && t.front() != '#')
+        throw ConfigError("--set " + arg, key,
+                          fmt::format("got \"{}\", which is not a YAML value; expected a value, e.g. --set {}=1 "
+                                      "(a list: [1, 2]; text with commas: quoted, '\"a,b\"'; none: ~)",
+                                      t, key));
     }
     std::vector<std::pair<std::vector<std::string>, YAML::Node>> leaves;
     flatten(value, path, arg, leaves);

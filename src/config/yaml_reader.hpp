@@ -41,6 +41,12 @@ struct Document {
   Origin origin;
 };
 
+// The whole text of a regular file (symbolic links followed). false with `why` ("No such file
+// or directory", "it is a directory", "it is not a regular file (a FIFO)", ...) otherwise:
+// a FIFO, a device or a socket is refused before anything is read, so /dev/zero or a pipe
+// without a writer can never stall a load.
+bool read_text_file(const std::string& path, std::string& text, std::string& why);
+
 // Read and parse one YAML document. Throws ConfigError: missing or unreadable file, YAML
 // syntax error (file:line:col), more than one document, a root that is not a map.
 Document parse_yaml_file(const std::string& path);

@@ -25,8 +25,10 @@ namespace {
 namespace fs = std::filesystem;
 using config::ConfigError;
 
-// The most points one sweep may hold (a typo such as step 1e-9 is caught here).
-constexpr double kMaxPoints = 1e7;
+// The most points one sweep may hold (a typo such as step 1e-9 is caught here, before any
+// value is expanded). Loading checks every point's config, about 0.4 ms each: 1e6 points take
+// some minutes to load (and weeks to walk).
+constexpr double kMaxPoints = 1e6;
 
 const char* kRootKeys[] = {"description", "base", "set", "grid", "store_trajectories"};
 const char* kRangeKeys[] = {"from", "to", "step"};
@@ -138,23 +140,9 @@ std::string yaml_text(const YAML::Node& n) {
 }
 
 std::string read_text(const std::string& path, bool& ok, std::string& why) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    ok = false;
-    why = "it is a directory";
-    return {};
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    ok = false;
-    why = std::strerror(errno);
-    return {};
-  }
-  std::ostringstream s;
-  s << in.rdbuf();
-  ok = !in.bad();
-  if (!ok) why = "read error";
-  return s.str();
+  std::string text;
+  ok = config::read_text_file(path, text, why);  // a FIFO or a device is refused, never read
+  return text;
 }
 
 // Keys of a map, checked: scalar keys, no duplicates, each one of `known` (if given).
@@ -230,6 +218,18 @@ ConfigError relocate(const ConfigError& e, const SweepSpec& s, std::size_t point
   for (std::size_t a = 0; a < s.axes.size(); ++a)
     combo += fmt::format("{}{}={}", combo.empty() ? "" : ", ", s.axes[a].key, s.axes[a].texts[idx[a]]);
   return ConfigError(e.where(), e.key(), fmt::format("{} (sweep {}, point {}: {})", e.problem(), sweep, point, combo));
+}
+
+// sweep_hash in two parts: the number of points and store_trajectories, then each point.
+std::uint64_t hash_prefix(const SweepSpec& s, std::uint64_t n) {
+  const std::uint8_t traj = s.store_trajectories ? 1 : 0;
+  std::uint64_t h = fnv1a(&n, sizeof n, kFnvOffset);
+  return fnv1a(&traj, 1, h);
+}
+std::uint64_t hash_point(const std::string& y, std::uint64_t h) {
+  const std::uint64_t len = y.size();
+  h = fnv1a(&len, sizeof len, h);
+  return fnv1a(y.data(), y.size(), h);
 }
 
 GridAxis read_axis(const Entry& e, const std::string& file) {
@@ -329,7 +329,9 @@ std::vector<double> expand_range(const std::string& from_text, const std::string
     throw ConfigError(where, key, fmt::format("from {} is above to {}; expected from ≤ to", from_text, to_text));
   const double n_real = (to - from) / step;
   if (n_real + 1 > kMaxPoints)
-    throw ConfigError(where, key, fmt::format("(to − from)/step = {:.6g}: more than {:.0g} values", n_real, kMaxPoints));
+    throw ConfigError(where, key,
+                      fmt::format("(to − from)/step = {:.6g}: more than {:.0f} values; expected a larger step",
+                                  n_real, kMaxPoints));
 
   // exact decimal arithmetic: all three as integers × 10^(−scale)
   const int scale = std::max({d[0].scale, d[1].scale, d[2].scale, 0});
@@ -397,16 +399,8 @@ config::RunConfig SweepSpec::point_config(std::size_t p) const {
 }
 
 std::uint64_t sweep_hash(const SweepSpec& s, const std::vector<std::string>& point_yamls) {
-  std::uint64_t h = kFnvOffset;
-  const std::uint64_t n = point_yamls.size();
-  const std::uint8_t traj = s.store_trajectories ? 1 : 0;
-  h = fnv1a(&n, sizeof n, h);
-  h = fnv1a(&traj, 1, h);
-  for (const auto& y : point_yamls) {
-    const std::uint64_t len = y.size();
-    h = fnv1a(&len, sizeof len, h);
-    h = fnv1a(y.data(), y.size(), h);
-  }
+  std::uint64_t h = hash_prefix(s, point_yamls.size());
+  for (const auto& y : point_yamls) h = hash_point(y, h);
   return h;
 }
 
@@ -500,7 +494,7 @@ SweepSpec load_sweep_text(const std::string& text, const std::string& source_nam
   double total = 1;
   for (const auto& a : s.axes) total *= static_cast<double>(a.size());
   if (total > kMaxPoints)
-    throw ConfigError(at(file, grid->value.Mark()), "grid", fmt::format("{:.0f} points; expected at most {:.0f}", total, kMaxPoints));
+    throw ConfigError(at(file, grid->value.Mark()), "grid", fmt::format("{:.0f} points; expected at most {:.0f} (fewer or shorter axes)", total, kMaxPoints));
 
   // the base with `set` alone, then every point: a bad value is found now, not half-way
   try {
@@ -508,18 +502,19 @@ SweepSpec load_sweep_text(const std::string& text, const std::string& source_nam
   } catch (const ConfigError& e) {
     throw relocate(e, s, kBaseOnly);
   }
-  std::vector<std::string> yamls;
-  yamls.reserve(s.num_points());
+  // the hash of sweep_hash, computed point by point: no point's YAML is kept (at the cap,
+  // 1e6 points of about 10 kB each would be 10 GB)
+  std::uint64_t h = hash_prefix(s, s.num_points());
   for (std::size_t p = 0; p < s.num_points(); ++p) {
-    config::RunConfig c = s.point_config(p);
+    const config::RunConfig c = s.point_config(p);
     if (c.controller.type != config::ControllerType::kQdmc)
       throw ConfigError(at(file, base->value.Mark()), "base",
                         fmt::format("point {}: controller.type is not qdmc; a sweep walks: set controller.type: "
                                     "qdmc in the base config or in set",
                                     p));
-    yamls.push_back(std::move(c.resolved_yaml));
+    h = hash_point(c.resolved_yaml, h);
   }
-  s.hash = sweep_hash(s, yamls);
+  s.hash = h;
   return s;
 }
 

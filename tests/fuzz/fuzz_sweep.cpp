@@ -10,10 +10,10 @@
 // Two kinds of input are skipped before loading, because their cost is the design, not a bug
 // (both reported to the sweep loader's author):
 //   - a grid of more than kMaxPoints points: the loader loads every point's config once
-//     (up to 1e7 points, about a millisecond each under ASan), so a short range such as
-//     {from: 1, to: 100000, step: 1} takes minutes;
-//   - a `base` outside the repository, or not a regular file: the loader reads it whole, so
-//     /dev/zero never ends and /dev/stdin waits for input.
+//     (up to its cap of 1e6 points, about a millisecond each under ASan), so a short range
+//     such as {from: 1, to: 100000, step: 1} takes minutes;
+//   - a `base` outside the repository: the loader refuses what is not a regular file (a
+//     FIFO, /dev/zero: tests/sweep/test_sweep_inputs.cpp) but reads a regular one whole.
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
