@@ -190,16 +190,28 @@ controller:
     hip: 1                   # see src/gait/gait_spec.hpp and the README for the reasoning)
     knee: 1
     ankle: 1                 # in the swing phase
-    push_off_ankle: 0.2      # in double support: the push-off must be able to use the ankles
+    push_off_hip: 1          # in double support (push-off) ...
+    push_off_knee: 1
+    push_off_ankle: 0.2      # ... the push-off must be able to use the ankles
   min_horizon: 3             # samples: the end point is held this far ahead at the phase end
+  push_off_min_horizon: 0    # samples, in double support (its end is a clock); 0: min_horizon
   torque_limit: 250          # N m: |u| bound on every active torque (Eq. 15); 10000 = none
   move_limit: 10000          # N m per sample: |Δu| bound (Eq. 18); 10000 = none
   move_blocks: 0             # 0: one move per sample (the paper); n: blocks 1,1,2,2,4,4,...
   stance_force_limits: true  # stance feet's normal forces ≥ min_normal_force (Eq. 16)
   min_normal_force: 0        # N
+  push_off_force_limits: true    # the force limits also in double support
   back_heel_force_limit: false   # in double support also limit the back heel
+  back_ball_force_limit: true    # in double support limit the back ball (it lifts at toe-off)
   push_off_on_ball: true     # double support: linearize with the back heel off the ground
   relax_swing_leg_at_toe_off: true   # the swing leg's torques restart from zero at toe-off
+  step_response: linearized  # swing phase: linearized (the paper: S_i from the linearization at
+                             # x(k)) or nonlinear (runs with each input stepped by step_response_delta)
+  push_off_step_response: linearized   # the same in double support
+  step_response_delta: 10    # N m
+  iterations: 1              # QPs per sample: 1 the paper's; n > 1 refines the plan against the
+                             # nonlinear model (Gauss-Newton; control/successive_qdmc.hpp)
+  replan_swing: false        # re-run App. B at every swing sample (the swing's end follows the body)
   clearance:                 # swing-foot clearance limit (not in Table C2)
     height: 0.01             # m: heel and ball at least this high ...
     start_fraction: 0.15     # ... from this fraction of the planned swing ...

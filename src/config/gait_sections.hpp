@@ -53,10 +53,16 @@ void visit(V& v, gait::ControllerSpec& c) {
     v.field("hip", c.move_suppression[0], Unit::kNone, Range::positive(1e6), "λ of the hips");
     v.field("knee", c.move_suppression[1], Unit::kNone, Range::positive(1e6), "λ of the knees");
     v.field("ankle", c.move_suppression[2], Unit::kNone, Range::positive(1e6), "λ of the ankles (swing phase)");
-    v.field("push_off_ankle", c.push_off_ankle_move_suppression, Unit::kNone, Range::positive(1e6),
-            "λ of the ankles in double support (push-off)");
+    v.field("push_off_hip", c.push_off_move_suppression[0], Unit::kNone, Range::positive(1e6),
+            "λ of the hips in double support (push-off)");
+    v.field("push_off_knee", c.push_off_move_suppression[1], Unit::kNone, Range::positive(1e6),
+            "λ of the knees in double support");
+    v.field("push_off_ankle", c.push_off_move_suppression[2], Unit::kNone, Range::positive(1e6),
+            "λ of the ankles in double support");
   });
   v.field("min_horizon", c.min_horizon, Range::between(1, 100), "minimum horizon (samples)");
+  v.field("push_off_min_horizon", c.push_off_min_horizon, Range::between(0, 100),
+          "minimum horizon in double support (samples; 0: min_horizon)");
   v.field("torque_limit", c.torque_limit_Nm, Unit::kNm, Range::positive(1e5),
           "|u| ≤ limit on every active torque (Eq. 15), N m");
   v.field("move_limit", c.move_limit_Nm, Unit::kNm, Range::positive(1e5), "|Δu| ≤ limit per sample (Eq. 18), N m");
@@ -66,10 +72,30 @@ void visit(V& v, gait::ControllerSpec& c) {
           "keep the stance feet's normal forces ≥ min_normal_force over the horizon (Eq. 16)");
   v.field("min_normal_force", c.min_normal_force_N, Unit::kN, Range::non_negative(1e4), "N");
   v.field("back_heel_force_limit", c.back_heel_force_limit, "in double support also limit the back heel");
+  v.field("push_off_force_limits", c.push_off_force_limits, "the stance force limits also in double support");
+  v.field("back_ball_force_limit", c.back_ball_force_limit, "in double support limit the back ball");
   v.field("push_off_on_ball", c.push_off_on_ball,
           "double support: linearize with the back heel off the ground (foot pivoting on its ball)");
   v.field("relax_swing_leg_at_toe_off", c.relax_swing_leg_at_toe_off,
           "the swing leg's torques restart from zero at toe-off");
+  v.choice("step_response", c.step_response,
+           Choices<control::StepResponseMethod>{
+               {"linearized", control::StepResponseMethod::kLinearized,
+                "S_i from the linearization at x(k), contacts and stops frozen (the paper)"},
+               {"nonlinear", control::StepResponseMethod::kNonlinear,
+                "S_i from nonlinear runs with each input stepped by step_response_delta"}},
+           "how the step responses of the dynamic matrix are obtained in the swing phase");
+  v.choice("push_off_step_response", c.push_off_step_response,
+           Choices<control::StepResponseMethod>{
+               {"linearized", control::StepResponseMethod::kLinearized, "as step_response"},
+               {"nonlinear", control::StepResponseMethod::kNonlinear, "as step_response"}},
+           "... and in double support");
+  v.field("step_response_delta", c.step_response_delta_Nm, Unit::kNm, Range::positive(1e3),
+          "input step of the nonlinear step responses (N m)");
+  v.field("iterations", c.iterations, Range::between(1, 20),
+          "QPs per sample: 1 the paper's; n > 1 refines the plan against the nonlinear model (Gauss-Newton)");
+  v.field("replan_swing", c.replan_swing_every_sample,
+          "re-run App. B at every swing sample from the current CoM state (the swing's end follows the body)");
   v.section_fn("clearance", "swing-foot clearance limit (not in Table C2; gait_spec.hpp)", [&](auto& v) {
     v.field("height", c.clearance_m, Unit::kM, Range::non_negative(0.2), "heel and ball at least this high (m)");
     v.field("start_fraction", c.clearance_start_fraction, Unit::kNone, Range::between(0, 1),

@@ -148,6 +148,12 @@ class QdmcSolver {
   int effective_horizon(int P) const { return P > settings_.min_horizon ? P : settings_.min_horizon; }
   int num_blocks(int P_eff) const;  // n_b for an effective horizon
   const QdmcSettings& settings() const { return settings_; }
+  // Changes P_min between samples (1 ≤ p ≤ P_max; false and unchanged otherwise).
+  bool set_min_horizon(int p) {
+    if (p < 1 || p > P_max_) return false;
+    settings_.min_horizon = p;
+    return true;
+  }
   int num_inputs() const { return nu_; }
   int num_outputs() const { return ny_; }
   int max_horizon() const { return P_max_; }

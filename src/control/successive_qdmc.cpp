@@ -46,6 +46,10 @@ SuccessiveQdmc::SuccessiveQdmc(ControlledPlant& plant, int P_max, QdmcSettings s
   S_.setZero(ny, nu * P_max);
   y_free_.setZero(ny, P_max);
   u_next_.setZero(nu);
+  u_step_.setZero(nu);
+  u_plan_.setZero(nu);
+  y_plan_.setZero(ny, P_max);
+  y_used_.setZero(ny, P_max);
 }
 
 SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
@@ -105,17 +109,72 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
     plant_.outputs(*scratch_, y_free_.col(k));
   }
   res.free_response_samples = Pe;
+
+  // 2'. nonlinear step responses (StepResponseMethod::kNonlinear): one run per input
+  if (method_ == StepResponseMethod::kNonlinear) {
+    for (int j = 0; j < nu; ++j) {
+      u_step_ = u_prev;
+      u_step_[j] += delta_;
+      plant_.copy_state(state, *scratch_);
+      for (int k = 0; k < Pe; ++k) {
+        auto col = S_.col(k * nu + j);
+        if (!plant_.advance(*scratch_, u_step_, dt_s)) {
+          std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
+                        "SuccessiveQdmc::step: step response of input %d failed at sample %d of %d: %.100s",
+                        j, k + 1, Pe, plant_.last_error().c_str());
+          res.status = SampleStatus::AdvanceFailed;
+          res.times.free_response_s = seconds(t2, Clock::now());
+          res.times.total_s = seconds(t0, Clock::now());
+          return res;
+        }
+        plant_.outputs(*scratch_, col);
+        col = (col - y_free_.col(k)) / delta_;
+      }
+    }
+  }
   const auto t3 = Clock::now();
   res.times.free_response_s = seconds(t2, t3);
 
   // 4. QP (Eqs. 15–21) and 5. the first move
   res.qdmc = solver_.solve(objectives, S_.leftCols(nu * Pe), y_free_.leftCols(Pe), u_prev, P);
+  last_iterations_ = 1;
+  iterated_fallback_ = false;
+  if (iterations_ > 1) y_used_.leftCols(Pe) = y_free_.leftCols(Pe);
+  for (int it = 1; it < iterations_ && res.qdmc.status == QpStatus::Solved; ++it) {
+    // the nonlinear run of the planned inputs u(k+m) = u(k−1) + Σ_{b: j_b ≤ m} Δu_b
+    const auto mv = solver_.moves();
+    const int nb = static_cast<int>(mv.size()) / nu;
+    plant_.copy_state(state, *scratch_);
+    bool ok = true;
+    for (int m = 0; m < Pe && ok; ++m) {
+      u_plan_ = u_prev;
+      for (int b = 0; b < nb && solver_.block_start(b) <= m; ++b)
+        for (int s = 0; s < nu; ++s) u_plan_[s] += mv[s * nb + b];
+      ok = plant_.advance(*scratch_, u_plan_, dt_s);
+      if (ok) plant_.outputs(*scratch_, y_plan_.col(m));
+    }
+    if (!ok) break;  // keep the last solved plan
+    // y*_i = y_plan − A Δu_{i−1}, A Δu_{i−1} = (its prediction) − (its free response)
+    y_used_.leftCols(Pe) = y_plan_.leftCols(Pe) - (solver_.predicted_outputs() - y_used_.leftCols(Pe));
+    u_plan_ = solver_.u_next();  // the last solved first move, kept if this QP fails
+    const QdmcResult again = solver_.solve(objectives, S_.leftCols(nu * Pe), y_used_.leftCols(Pe), u_prev, P);
+    if (again.status != QpStatus::Solved) {
+      iterated_fallback_ = true;
+      break;
+    }
+    const double t_qp = res.qdmc.qp_s + again.qp_s, t_mat = res.qdmc.matrices_s + again.matrices_s;
+    res.qdmc = again;
+    res.qdmc.qp_s = t_qp;
+    res.qdmc.matrices_s = t_mat;
+    last_iterations_ = it + 1;
+  }
   res.times.matrices_s = res.qdmc.matrices_s;
   res.times.qp_s = res.qdmc.qp_s;
   P_eff_ = Pe;
   if (res.qdmc.status == QpStatus::Solved) {
     res.status = SampleStatus::Ok;
-    u_next_ = solver_.u_next();
+    if (iterated_fallback_) u_next_ = u_plan_;
+    else u_next_ = solver_.u_next();
   } else {
     res.status = res.qdmc.status == QpStatus::InvalidInput && res.qdmc.num_variables == 0
                      ? SampleStatus::InvalidInput

@@ -59,6 +59,17 @@ struct SampleResult {
   int free_response_samples = 0;  // samples of y* computed (< P_eff when advance failed)
 };
 
+// How the step responses S_i are obtained (step 2).
+//   kLinearized: S_i = C W_i from the ZOH of the linearization at x(k) (the paper's successive
+//                linearization; modes, joint stops and contacts frozen at x(k)).
+//   kNonlinear:  S_i,j = (y(k+i; u(k−1) + δ e_j) − y*(k+i)) / δ, the nonlinear plant advanced
+//                from x(k) with input j stepped by δ (one extra run per input, like the free
+//                response): the step-response model of DMC obtained by "plant tests" on the
+//                model itself. It sees what the frozen linearization cannot — a foot that lands
+//                or lifts inside the horizon, a joint reaching its stop — at nu times the
+//                free-response cost. δ is a finite step (a secant), of the size of a typical move.
+enum class StepResponseMethod { kLinearized, kNonlinear };
+
 class SuccessiveQdmc {
  public:
   // The plant is referenced, not owned; it must outlive this object.  P_max bounds the
@@ -70,6 +81,20 @@ class SuccessiveQdmc {
   SampleResult step(const ControlledPlant::State& state,
                     const Eigen::Ref<const Eigen::VectorXd>& u_prev,
                     const QdmcObjectives& objectives, double dt_s, int P);
+
+  // Gauss–Newton refinement of the plan (not in the paper; 1 = the paper's one QP per sample):
+  // iteration i > 1 advances the nonlinear plant from x(k) with the input sequence that the
+  // previous QP planned, and corrects the free response by the difference between that run
+  // and its linear prediction, y*_i = y_plan − A Δu_{i−1}, so that the next QP's prediction
+  // y*_i + A Δu equals the nonlinear run at the previous plan and its linearization (same A)
+  // about it. A fixed point is a plan whose nonlinear outcome the QP's prediction matches.
+  void set_iterations(int n) { iterations_ = n < 1 ? 1 : n; }
+  int last_iterations() const { return last_iterations_; }
+
+  void set_step_response_method(StepResponseMethod m, double delta) {
+    method_ = m;
+    delta_ = delta;
+  }
 
   // ---- results of the last step ----
   Eigen::Ref<const Eigen::VectorXd> u_next() const { return u_next_; }  // u(k)
@@ -88,6 +113,7 @@ class SuccessiveQdmc {
   const Eigen::MatrixXd& Phi() const { return Phi_; }
   const Eigen::MatrixXd& Gamma() const { return Gamma_; }
   const QdmcSolver& solver() const { return solver_; }
+  bool set_min_horizon(int p) { return solver_.set_min_horizon(p); }
 
  private:
   ControlledPlant& plant_;
@@ -100,6 +126,13 @@ class SuccessiveQdmc {
   Eigen::MatrixXd y_free_;  // ny × P_max
   Eigen::VectorXd u_next_;  // nu
   std::unique_ptr<ControlledPlant::State> scratch_;  // free-response state (cloned once)
+  int iterations_ = 1, last_iterations_ = 0;
+  bool iterated_fallback_ = false;   // a refinement QP failed: u_next_ is the previous plan's
+  Eigen::MatrixXd y_plan_, y_used_;  // ny × P_max: the planned run, the free response of the last QP
+  Eigen::VectorXd u_plan_;           // nu
+  StepResponseMethod method_ = StepResponseMethod::kLinearized;
+  double delta_ = 10.0;       // step size of kNonlinear (input units)
+  Eigen::VectorXd u_step_;    // nu, u(k−1) + δ e_j
 };
 
 }  // namespace biped::control

@@ -94,6 +94,11 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   for (std::size_t i = 0; i < act.size(); ++i) I.obj.move_suppression[static_cast<int>(i)] = p.move_suppression[act[i]];
   I.plant.set_outputs(I.padded, p.stance);
   I.plant.set_linearize_as_air(p.linearize_as_air);
+  I.qdmc.set_min_horizon(p.min_horizon);
+  I.qdmc.set_iterations(I.spec.iterations);
+  I.qdmc.set_step_response_method(
+      p.nonlinear_step_responses ? control::StepResponseMethod::kNonlinear : control::StepResponseMethod::kLinearized,
+      I.spec.step_response_delta_Nm);
   const control::SampleResult sr = I.qdmc.step(state, u, I.obj, I.spec.sample_time_s, p.horizon);
   timing.linearize_s += sr.times.linearize_s;
   timing.step_response_s += sr.times.step_response_s;
@@ -110,8 +115,8 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
     const auto yfree = I.qdmc.free_response();
     std::fprintf(stderr, "t=%.3f P=%d st=%d qp=%d |", state.s.t_s, p.horizon, (int)sr.status, (int)sr.qdmc.status);
     for (int r = 0; r < n; ++r)
-      std::fprintf(stderr, " y%d=%.2f ref=%.2f free_end=%.2f pred_end=%.2f;", r, y[r], p.objectives[r].reference,
-                   yfree(r, yfree.cols() - 1), pred(r, pred.cols() - 1));
+      std::fprintf(stderr, " y%d=%.4f ref=%.2f free1=%.4f pred1=%.4f free_end=%.2f pred_end=%.2f;", r, y[r], p.objectives[r].reference,
+                   yfree(r, 0), pred(r, 0), yfree(r, yfree.cols() - 1), pred(r, pred.cols() - 1));
     std::fprintf(stderr, " u=");
     for (int i = 0; i < u.size(); ++i) std::fprintf(stderr, "%.0f ", I.qdmc.u_next()[i]);
     if (sr.status != control::SampleStatus::Ok) {

@@ -32,6 +32,8 @@ struct SampleProblem {
   std::array<bool, 2> stance{};  // legs bearing weight (phase-dependent passive joints)
   std::array<bool, model::kNumContacts> linearize_as_air{};  // see BipedPlant::set_linearize_as_air
   std::array<double, model::kNumJoints> move_suppression{};  // λ of each joint this sample (Eq. 11b)
+  int min_horizon = 3;  // P_min of this sample (QdmcSettings::min_horizon)
+  bool nonlinear_step_responses = false;  // this sample's S_i from nonlinear runs (StepResponseMethod)
   std::vector<ResolvedOutput> outputs;
   std::vector<SampleObjective> objectives;  // one per output
 };

@@ -27,6 +27,7 @@
 //                              or the planned double-support time has elapsed, whichever is
 //                              first; then the swing phase begins (its objectives pull the
 //                              toe off if it is still down).
+#include "control/successive_qdmc.hpp"
 #include <array>
 #include <limits>
 #include <optional>
@@ -108,9 +109,10 @@ struct ControllerSpec {
   // costs (0.2·100)² = 400 against (100·0.3)² = 900 and would never pay at λ = 1
   // ((1·100)² = 1e4). See README "Walking".
   std::array<double, 3> move_suppression = {1.0, 1.0, 1.0};
-  // λ of the ankles in double support (push-off); in the swing phase the ankles keep the
-  // value above, so the stance ankle is not the cheapest lever for the swing objectives
-  double push_off_ankle_move_suppression = 0.2;
+  // λ of hips, knees and ankles in double support (push-off). The ankles get 0.2 (above); in
+  // the swing phase they keep move_suppression's value, so the stance ankle is not the
+  // cheapest lever for the swing objectives.
+  std::array<double, 3> push_off_move_suppression = {1.0, 1.0, 0.2};
   int min_horizon = 3;
   // |u| ≤ limit (Eq. 15) and |Δu| ≤ limit per sample (Eq. 18); ≥ kNoLimit_Nm means none
   static constexpr double kNoLimit_Nm = 1e4;
@@ -121,8 +123,28 @@ struct ControllerSpec {
   bool stance_force_limits = true;
   double min_normal_force_N = 0.0;
   bool back_heel_force_limit = false;  // in double support also limit the back heel's force
+  bool push_off_force_limits = true;   // the force limits also in double support
+  bool back_ball_force_limit = true;   // in double support limit the back ball's force (it lifts off at toe-off)
   bool push_off_on_ball = true;  // double support: linearize with the back heel off the ground
   bool relax_swing_leg_at_toe_off = true;  // the swing leg's torques restart from zero at toe-off
+  // Re-plan the swing's end at every sample (not in the paper, which reconstructs at the
+  // start of each phase): App. B run again from the current CoM state gives the time still
+  // needed to reach the heel-contact angle, so the end point follows the body's actual
+  // progress instead of a clock set at toe-off. The femur reference (from S) is unchanged.
+  bool replan_swing_every_sample = false;
+  // P_min in double support: its end is the planned double-support time (a clock, not an
+  // event), so its end point can be placed exactly there; min_horizon holds an end point
+  // P_min samples ahead, which in the last samples of double support asks for the push-off
+  // speed up to two samples after toe-off. 0: use min_horizon.
+  int push_off_min_horizon = 0;
+  // Step responses from the linearization at x(k) (the paper) or from nonlinear runs with each
+  // input stepped by step_response_delta_Nm (control/successive_qdmc.hpp, StepResponseMethod).
+  control::StepResponseMethod step_response = control::StepResponseMethod::kLinearized;  // swing phase
+  control::StepResponseMethod push_off_step_response = control::StepResponseMethod::kLinearized;  // double support
+  double step_response_delta_Nm = 10.0;
+  // QPs per sample (SuccessiveQdmc::set_iterations): 1 is the paper's scheme; more refine the
+  // plan against the nonlinear model (Gauss–Newton, each one more nonlinear run).
+  int iterations = 1;
   // Swing-foot clearance (not in Table C2: the paper found knee flexion sufficient, our
   // controller drags the toe without it): heel and ball ≥ clearance_m above the ground from
   // clearance_start_fraction to clearance_active_fraction of the planned swing (not at its

@@ -198,7 +198,9 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     roles.stance_or_front = stance;
     roles.double_support = phase != Phase::kSwing;
     const int remaining = planned_samples - samples_in_phase;
-    p.horizon = std::max(ctrl.min_horizon, remaining);
+    p.min_horizon = (phase != Phase::kSwing && ctrl.push_off_min_horizon > 0) ? ctrl.push_off_min_horizon
+                                                                             : ctrl.min_horizon;
+    p.horizon = std::max(p.min_horizon, remaining);
     p.outputs.clear();
     p.objectives.clear();
     for (const Objective& o : ps.objectives) {
@@ -241,7 +243,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       p.outputs.push_back(r);
       p.objectives.push_back(so);
     }
-    if (ctrl.stance_force_limits) {
+    if (ctrl.stance_force_limits && (phase == Phase::kSwing || ctrl.push_off_force_limits)) {
       auto add_force = [&](int point) {
         if (st.s.contact.mode[point] == ContactMode::kAir) return;
         ResolvedOutput r;
@@ -257,7 +259,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       add_force(model::ball_of(stance));
       if (phase != Phase::kSwing) {
         if (ctrl.back_heel_force_limit) add_force(model::heel_of(swing));
-        add_force(model::ball_of(swing));
+        if (ctrl.back_ball_force_limit) add_force(model::ball_of(swing));
       }
     }
   };
@@ -273,15 +275,24 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   plant::EventBuffer ev;
   const int max_samples = static_cast<int>(settings.max_duration_s / dt);
   for (int k = 0; k < max_samples; ++k) {
-    // 1. the controller
+    // 1. the controller (the swing's end re-planned from the current state when asked)
+    if (ctrl.replan_swing_every_sample && phase == Phase::kSwing && samples_in_phase > 0 &&
+        !gait.leg[swing].step_time_s) {
+      const SwingStart ss = swing_start_from_state(m, st.s.x.head<kNq>(), st.s.x.tail<kNq>(), stance);
+      const Reconstruction r =
+          reconstruct_step_time(m, ss, contact_posture(), *gait.leg[swing].step_length_m, ss.com_vx_m_per_s);
+      if (r.ok) planned_samples = samples_in_phase + std::max(1, static_cast<int>(std::lround(r.step_time_s / dt)));
+    }
     build_problem(prob);
     prob.stance = stance_flags();
     prob.linearize_as_air = {};
     for (int j = 0; j < model::kNumJoints; ++j) {
       prob.move_suppression[j] = ctrl.move_suppression[j % 3];
-      if (phase != Phase::kSwing && j % 3 == 2) prob.move_suppression[j] = ctrl.push_off_ankle_move_suppression;
+      if (phase != Phase::kSwing) prob.move_suppression[j] = ctrl.push_off_move_suppression[j % 3];
     }
     if (phase != Phase::kSwing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
+    prob.nonlinear_step_responses =
+        (phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response) == control::StepResponseMethod::kNonlinear;
     SampleRecord rec;
     rec.t_s = st.s.t_s;
     rec.phase = phase;

@@ -1,0 +1,142 @@
+// SuccessiveQdmc's options beyond the paper's one-QP-per-sample scheme
+// (control/successive_qdmc.hpp): nonlinear step responses, Gauss–Newton refinement of the
+// plan (iterations), and a minimum horizon changed between samples.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/successive_qdmc.hpp"
+#include "test_qdmc_plants.hpp"
+
+namespace {
+
+using biped::control::OutputKind;
+using biped::control::QdmcObjectives;
+using biped::control::QdmcSettings;
+using biped::control::SampleStatus;
+using biped::control::StepResponseMethod;
+using biped::control::SuccessiveQdmc;
+using biped::control::testing::DoublePendulumPlant;
+using biped::control::testing::LinearPlant;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+LinearPlant coupled_masses() {
+  MatrixXd A = MatrixXd::Zero(4, 4), B = MatrixXd::Zero(4, 2), C = MatrixXd::Zero(2, 4);
+  A(0, 2) = A(1, 3) = 1;
+  A(2, 0) = -2;
+  A(2, 1) = 1;
+  A(3, 0) = 1;
+  A(3, 1) = -2;
+  A(2, 2) = A(3, 3) = -0.5;
+  B(2, 0) = 1;
+  B(3, 1) = 1;
+  B(3, 0) = 0.5;
+  C(0, 0) = C(1, 1) = 1;
+  return LinearPlant(A, B, C);
+}
+
+QdmcObjectives masses_objectives(int P) {
+  QdmcObjectives o(2, 2, P);
+  o.outputs[0] = {OutputKind::Continuous, 5.0, 0};
+  o.outputs[1] = {OutputKind::EndPoint, 20.0, 0};
+  o.set_reference(0, 0.3);
+  o.set_reference(1, -0.2);
+  return o;
+}
+
+TEST(QdmcRefinement, NonlinearStepResponsesOfALinearPlantAreItsStepResponses) {
+  // for a linear plant (y(u + δe_j) − y(u))/δ is the unit step response exactly, whatever δ
+  const int P = 10;
+  QdmcSettings set;
+  set.min_horizon = 2;
+  VectorXd x0(4), u(2);
+  x0 << 0.1, -0.2, 0.3, 0.0;
+  u << 0.2, -0.1;
+  QdmcObjectives o = masses_objectives(P);
+  LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
+  SuccessiveQdmc lin(p1, P, set), nl(p2, P, set);
+  nl.set_step_response_method(StepResponseMethod::kNonlinear, 3.0);
+  auto x1 = p1.make_state(x0), x2 = p2.make_state(x0);
+  ASSERT_EQ(lin.step(*x1, u, o, 0.05, P).status, SampleStatus::Ok);
+  ASSERT_EQ(nl.step(*x2, u, o, 0.05, P).status, SampleStatus::Ok);
+  const MatrixXd S1 = lin.step_response(), S2 = nl.step_response();
+  ASSERT_EQ(S1.cols(), S2.cols());
+  EXPECT_LT((S1 - S2).cwiseAbs().maxCoeff(), 1e-10 * S1.cwiseAbs().maxCoeff());
+  EXPECT_LT((lin.u_next() - nl.u_next()).norm(), 1e-9);
+}
+
+TEST(QdmcRefinement, IterationsChangeNothingWhenTheModelIsExact) {
+  // with an exact linear model the planned run is the prediction, so y*_2 = y*_1
+  const int P = 12;
+  QdmcSettings set;
+  set.min_horizon = 2;
+  VectorXd x0(4), u(2);
+  x0 << 0.1, -0.2, 0.3, 0.0;
+  u << 0.2, -0.1;
+  QdmcObjectives o = masses_objectives(P);
+  LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
+  SuccessiveQdmc one(p1, P, set), three(p2, P, set);
+  three.set_iterations(3);
+  auto x1 = p1.make_state(x0), x2 = p2.make_state(x0);
+  ASSERT_EQ(one.step(*x1, u, o, 0.05, P).status, SampleStatus::Ok);
+  ASSERT_EQ(three.step(*x2, u, o, 0.05, P).status, SampleStatus::Ok);
+  EXPECT_EQ(three.last_iterations(), 3);
+  EXPECT_LT((one.u_next() - three.u_next()).norm(), 1e-9);
+}
+
+// The mismatch between what the last QP predicts for the end point and what the nonlinear
+// pendulum does when its whole plan is applied open loop.
+double plan_mismatch(int iterations) {
+  DoublePendulumPlant plant;
+  QdmcSettings set;
+  set.min_horizon = 1;
+  const int P = 25;
+  const double dt = 0.02;
+  SuccessiveQdmc ctrl(plant, P, set);
+  ctrl.set_iterations(iterations);
+  QdmcObjectives o(2, 2, P);
+  o.outputs[0] = {OutputKind::EndPoint, 100.0, 0};  // tip x (m)
+  o.outputs[1] = {OutputKind::Continuous, 0.5, 0};  // elbow (rad)
+  o.set_reference(0, 0.6);
+  o.set_reference(1, 0.0);
+  o.move_suppression.setConstant(0.05);
+  DoublePendulumPlant::PState x;
+  VectorXd u = VectorXd::Zero(2);
+  if (ctrl.step(x, u, o, dt, P).status != SampleStatus::Ok) return INFINITY;
+  const VectorXd du = ctrl.solver().moves();
+  const double predicted = ctrl.predicted_outputs()(0, P - 1);
+  VectorXd uk = u, y(2);
+  for (int k = 0; k < P; ++k) {
+    uk(0) += du(0 * P + k);
+    uk(1) += du(1 * P + k);
+    plant.advance(x, uk, dt);
+  }
+  plant.outputs(x, y);
+  return std::fabs(y(0) - predicted);
+}
+
+TEST(QdmcRefinement, GaussNewtonIterationsMakeThePlanMatchTheNonlinearRun) {
+  // From rest, a 0.6 m tip swing in 0.5 s is far outside the linearization's range: the
+  // single QP's plan misses its own prediction by centimetres; refinement converges to a plan
+  // whose nonlinear outcome is what the QP predicts.
+  const double e1 = plan_mismatch(1), e8 = plan_mismatch(8);
+  EXPECT_GT(e1, 1e-2);
+  EXPECT_LT(e8, 0.05 * e1);
+  EXPECT_LT(e8, 1e-3);
+}
+
+TEST(QdmcRefinement, MinimumHorizonCanChangeBetweenSamples) {
+  LinearPlant p = coupled_masses();
+  QdmcSettings set;
+  set.min_horizon = 3;
+  SuccessiveQdmc ctrl(p, 12, set);
+  EXPECT_EQ(ctrl.solver().effective_horizon(1), 3);
+  EXPECT_TRUE(ctrl.set_min_horizon(1));
+  EXPECT_EQ(ctrl.solver().effective_horizon(1), 1);
+  EXPECT_FALSE(ctrl.set_min_horizon(0));
+  EXPECT_FALSE(ctrl.set_min_horizon(13));
+  EXPECT_EQ(ctrl.solver().effective_horizon(1), 1);
+}
+
+}  // namespace
