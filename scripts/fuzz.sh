@@ -6,6 +6,8 @@
 # end adds those that cover new edges). Exit status 0: no crash, hang (> 10 s on one input),
 # leak or sanitizer report; 1: a finding, saved as build-fuzz/artifacts/{crash,timeout,leak,
 # oom}-<sha1> (replay: build-fuzz/fuzz_<target> FILE); 2: no clang or the build failed.
+# Installs what is missing first (scripts/setup.sh --fuzz: the build's packages, clang-14 and
+# libclang-rt-14-dev).
 #
 #   scripts/fuzz.sh                     # fuzz_config, 10 minutes
 #   scripts/fuzz.sh 60                  # a one-minute smoke run
@@ -17,9 +19,11 @@ seconds="${1:-600}"
 target="${FUZZ_TARGET:-config}"
 case "$target" in config | sweep) ;; *) echo "fuzz.sh: FUZZ_TARGET is config or sweep" >&2; exit 2 ;; esac
 
+# clang 14 and its runtimes are installed here, not by the default setup: only fuzzing needs them
+bash scripts/setup.sh --fuzz > /dev/null || { echo "fuzz.sh: scripts/setup.sh --fuzz failed" >&2; exit 2; }
 for tool in clang-14 clang++-14; do
   command -v "$tool" > /dev/null || {
-    echo "fuzz.sh: $tool not found (apt-get install clang-14 libclang-rt-14-dev)" >&2
+    echo "fuzz.sh: $tool not found (scripts/setup.sh --fuzz: clang-14 libclang-rt-14-dev)" >&2
     exit 2
   }
 done

@@ -92,7 +92,8 @@ if mode == "killed":
         if not done_file <= set(jp): fail(f"file points {sorted(done_file)} not all in the journal {sorted(jp)}")
     print(f"file {'absent' if not os.path.exists(out) else str(len(done_file)) + ' done'}, "
           f"journal {'absent' if jp is None else str(len(jp)) + ' points'}"
-          + (f" (+{size - valid} bytes cut short)" if jp is not None and size > valid else ""))
+          + (f" (+{size - valid} bytes cut short)" if jp is not None and size > valid else "")
+          + (", OUT.h5.tmp left (killed while writing a snapshot)" if os.path.exists(out + ".tmp") else ""))
 else:
     ref = sys.argv[3]
     if os.path.exists(out + ".journal") or os.path.exists(out + ".tmp"): fail("journal or .tmp left")

@@ -4,6 +4,8 @@
 #
 #   scripts/setup.sh                       # what the default build needs
 #   scripts/setup.sh --mpi                 # and OpenMPI, for -DBIPED_MPI=ON (also: BIPED_MPI=1)
+#   scripts/setup.sh --fuzz                # and clang 14 with its runtimes (libFuzzer, ASan), for
+#                                          # scripts/fuzz.sh, which runs this itself
 set -euo pipefail
 
 PACKAGES=(
@@ -12,8 +14,20 @@ PACKAGES=(
   libomp-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev
   python3-numpy python3-h5py python3-matplotlib
 )
-if [ "${1:-}" = "--mpi" ] || [ "${BIPED_MPI:-0}" = "1" ]; then
+mpi=0 fuzz=0
+[ "${BIPED_MPI:-0}" = "1" ] && mpi=1
+for arg in "$@"; do
+  case "$arg" in
+    --mpi) mpi=1 ;;
+    --fuzz) fuzz=1 ;;
+    *) echo "setup: unknown option $arg (--mpi, --fuzz)" >&2; exit 2 ;;
+  esac
+done
+if [ "$mpi" = 1 ]; then
   PACKAGES+=(libopenmpi-dev openmpi-bin)  # README "Sweeps over MPI"
+fi
+if [ "$fuzz" = 1 ]; then
+  PACKAGES+=(clang-14 libclang-rt-14-dev)  # clang++-14, libclang_rt.fuzzer and .asan (scripts/fuzz.sh)
 fi
 
 missing=()
