@@ -368,6 +368,33 @@ TEST(SweepFaults, ASecondSweepOnTheSameOutputIsRefusedWhileTheFirstRuns) {
   for (std::size_t p = 0; p < 6; ++p) EXPECT_EQ(c.points[p].figure("E_m"), 1.0 + static_cast<double>(p)) << p;
 }
 
+TEST(SweepFaults, AKillInsideJournalCreationLeavesNoJournalWithoutHeader) {
+  TempDir d;
+  const SweepSpec spec = load(six_text(), d);
+  const std::string out = d.file("out.h5");
+  const std::string jpath = biped::sweep::journal_path(out);
+  // what a kill between creating the journal and writing its header leaves: PATH.new, cut short
+  std::ofstream(biped::sweep::journal_new_path(jpath)) << "BSJ";
+  EXPECT_FALSE(fs::exists(jpath));
+  // no journal under its name: --resume (as the kill trial runs it) starts afresh and finishes
+  RunOptions o = quiet(out, 2);
+  o.resume = true;
+  o.point_runner = [](std::size_t p, const biped::config::RunConfig&, const std::string&) { return synthetic(p); };
+  const RunReport r = biped::sweep::run_sweep(spec, o);
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(r.computed, 6u);
+  EXPECT_FALSE(fs::exists(jpath));
+  EXPECT_FALSE(fs::exists(biped::sweep::journal_new_path(jpath)));
+  // a journal that exists is never replaced by a new one
+  biped::sweep::JournalHeader h;
+  h.sweep_hash = 1;
+  h.points = 1;
+  biped::sweep::Journal::create(jpath, h).close();
+  EXPECT_THROW(biped::sweep::Journal::create(jpath, h), biped::sweep::JournalError);
+  EXPECT_EQ(biped::sweep::read_journal(jpath).header.sweep_hash, 1u);
+}
+
 TEST(SweepFaults, AFullDiskStopsTheSweepWithAMessageAndResumeFinishesIt) {
   TempDir d;
   load(six_text(), d);
