@@ -40,4 +40,12 @@ struct AnalyzeArgs {
 };
 int run_analyze(const AnalyzeArgs& a);  // app/cmd_analyze.cpp
 
+struct BenchArgs {
+  std::string config = "configs/basic_gait.yaml";
+  std::vector<std::string> overrides;  // --set key=value
+  bool json = false;
+  int repeat = 1;  // --repeat: walks in this process; the fastest is reported
+};
+int run_bench(const BenchArgs& a);  // app/cmd_bench.cpp
+
 }  // namespace biped::app

@@ -39,6 +39,14 @@ int main(int argc, char** argv) {
   analyze->add_option("file", analyze_args.file, "A sweep's HDF5 file")->required();
   analyze->add_flag("--json", analyze_args.json, "One JSON object on stdout");
 
+  BenchArgs bench_args;
+  auto* bench = app.add_subcommand("bench", "Time a walk: CPU per simulated second, per step and per stage, memory");
+  bench->add_option("config", bench_args.config, "Config YAML (default configs/basic_gait.yaml)");
+  bench->add_option("--set", bench_args.overrides, "Override a config key: --set controller.move_blocks=4");
+  bench->add_flag("--json", bench_args.json, "One JSON object on stdout");
+  bench->add_option("--repeat", bench_args.repeat, "Walks to run; the fastest is reported (default 1)")
+      ->check(CLI::Range(1, 1000));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -50,6 +58,7 @@ int main(int argc, char** argv) {
     if (*sim) return run_simulate(sim_args);
     if (*sweep) return run_sweep(sweep_args);
     if (*analyze) return run_analyze(analyze_args);
+    if (*bench) return run_bench(bench_args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "biped: internal error: %s\n", e.what());
     return kExitRunFailed;
