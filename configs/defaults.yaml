@@ -248,3 +248,23 @@ gait:
   back_knee_weight: 100              # γ per rad of that objective
   stance_foot_flat_weight: 0         # γ per rad; not in Table C2: stance foot flat in swing (0: off)
   swing_ankle_weight: 0              # γ per rad; not in Table C2: swing ankle at heel contact (0: off)
+  # Table C2: the objectives of each phase. output: a name from gait/outputs.hpp (trunk_angle,
+  # com_velocity_x, <leg>_<what> with leg swing/stance/front/back/right/left); reference: in
+  # the output's unit (deg for angles, m/s, N, m), or `reconstructed` (App. B: the swing femur
+  # and the CoM speed) or `trunk` (gait.trunk_angle); weight: γ per SI unit (rad, m/s);
+  # type: end_point (at the phase's end) or continuous. A list given replaces the whole list.
+  # limits: output limits over the horizon (Eq. 16): {output, min, max, from, to} with min/max
+  # in the output's unit (~ for none) and from/to fractions of the phase.
+  swing:
+    objectives:
+      - {output: swing_knee_flexion, reference: 4, weight: 200, type: end_point}
+      - {output: swing_thigh_angle, reference: reconstructed, weight: 2000, type: end_point}
+      - {output: stance_knee_flexion, reference: 0, weight: 60, type: continuous}
+      - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
+    limits: []     # e.g. [{output: swing_heel_height, min: 0.01, max: ~, from: 0.15, to: 0.6}]
+  push_off:
+    objectives:
+      - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}
+      - {output: front_knee_flexion, reference: 20, weight: 100, type: end_point}
+      - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
+    limits: []

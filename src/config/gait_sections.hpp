@@ -1,6 +1,12 @@
 #pragma once
 // YAML bindings of the walking sections: gait (Sect. 2.2, Table C2), the QDMC controller's
 // settings (Sect. 2.3) and the walking start (Sect. 3.1). See config/binding.hpp.
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "config/schema.hpp"
 #include "gait/gait_spec.hpp"
 #include "gait/initial_posture.hpp"
@@ -15,6 +21,83 @@ void visit(V& v, gait::LegDescriptors& d) {
                     "T: swing time of this leg's step (s)");
   v.optional_number("push_off_speed", d.push_off_speed_m_per_s, Unit::kMPerS, Range::positive(5),
                     "V_TO: CoM horizontal speed at this leg's toe-off (m/s)");
+}
+
+// ---- Table C2 per phase: objectives and output limits --------------------------------------
+inline bool valid_output_name(const std::string& name) {
+  gait::OutputSpec o;
+  return gait::parse_output_name(name, o);
+}
+// The YAML unit of an output's references and limits (the struct holds SI: rad, m/s, N, m).
+inline Unit output_unit(const gait::OutputSpec& o) {
+  switch (o.quantity) {
+    case gait::Quantity::kJointFlexion:
+    case gait::Quantity::kSegmentAngle: return Unit::kDeg;
+    case gait::Quantity::kComVelocityX: return Unit::kMPerS;
+    case gait::Quantity::kNormalForce: return Unit::kN;
+    case gait::Quantity::kPointHeight: return Unit::kM;
+  }
+  return Unit::kNone;
+}
+inline bool is_angle(const gait::OutputSpec& o) {
+  return o.quantity == gait::Quantity::kJointFlexion || o.quantity == gait::Quantity::kSegmentAngle;
+}
+
+template <class V>
+void visit(V& v, gait::Objective& o) {
+  v.text("output", o.output.name, valid_output_name, "an output name: " + gait::output_name_help(),
+         "controlled variable (gait/outputs.hpp)");
+  v.on_load([&] {
+    const std::string name = o.output.name;  // parse_output_name resets its output, name included
+    gait::parse_output_name(name, o.output);
+  });
+  // the words a reference may be: App. B's value for the swing femur and the CoM speed, the
+  // gait's trunk angle for an angle
+  std::vector<std::string> words;
+  if (o.output.name == "swing_thigh_angle" || o.output.name == "com_velocity_x") words.emplace_back("reconstructed");
+  if (is_angle(o.output)) words.emplace_back("trunk");
+  int word = -1;
+  for (std::size_t i = 0; i < words.size(); ++i)
+    if ((words[i] == "reconstructed" && o.reconstructed) || (words[i] == "trunk" && o.trunk_reference))
+      word = static_cast<int>(i);
+  v.number_or_word("reference", o.reference, word, words, output_unit(o.output), Range::any(),
+                   "y_ref in the output's unit (deg for angles, m/s, N, m), or reconstructed (App. B: "
+                   "swing_thigh_angle, com_velocity_x) or trunk (gait.trunk_angle)");
+  v.on_load([&] {
+    o.reconstructed = word >= 0 && words[static_cast<std::size_t>(word)] == "reconstructed";
+    o.trunk_reference = word >= 0 && words[static_cast<std::size_t>(word)] == "trunk";
+  });
+  v.field("weight", o.weight, Unit::kNone, Range::non_negative(1e9), "γ, per SI unit of the output (rad, m/s, N, m)");
+  v.choice("type", o.end_point,
+           Choices<bool>{{"end_point", true, "at the phase's end"}, {"continuous", false, "at every sample"}},
+           "objective type");
+}
+
+template <class V>
+void visit(V& v, gait::OutputLimit& l) {
+  v.text("output", l.output.name, valid_output_name, "an output name: " + gait::output_name_help(),
+         "limited variable (gait/outputs.hpp)");
+  v.on_load([&] {
+    const std::string name = l.output.name;
+    gait::parse_output_name(name, l.output);
+  });
+  std::optional<double> lo, hi;
+  if (std::isfinite(l.min)) lo = l.min;
+  if (std::isfinite(l.max)) hi = l.max;
+  v.optional_number("min", lo, output_unit(l.output), Range::any(), "lower limit (Eq. 16), ~ for none");
+  v.optional_number("max", hi, output_unit(l.output), Range::any(), "upper limit (Eq. 16), ~ for none");
+  v.on_load([&] {
+    l.min = lo ? *lo : -std::numeric_limits<double>::infinity();
+    l.max = hi ? *hi : std::numeric_limits<double>::infinity();
+  });
+  v.field("from", l.start_fraction, Unit::kNone, Range::between(0, 1), "holds from this fraction of the phase ...");
+  v.field("to", l.active_fraction, Unit::kNone, Range::between(0, 1), "... to this fraction");
+}
+
+template <class V>
+void visit(V& v, gait::PhaseSpec& p) {
+  v.list_of("objectives", p.objectives, "the phase's objectives (Table C2); a list replaces the whole list");
+  v.list_of("limits", p.limits, "output limits over the horizon (Eq. 16)");
 }
 
 template <class V>
@@ -44,6 +127,8 @@ void visit_gait(V& v, gait::GaitSpec& g, gait::LegDescriptors& both) {
   v.field("swing_ankle_weight", g.swing_ankle_weight, Unit::kNone, Range::non_negative(1e6),
           "not in Table C2: γ of an end-point objective on the swing ankle at heel contact (reference "
           "swing_ankle_at_contact); 0: off");
+  v.section("swing", g.swing, "the swing phase's objectives and limits (Table C2, left)");
+  v.section("push_off", g.push_off, "the double-support (push-off) phase's objectives and limits (Table C2, right)");
 }
 
 template <class V>

@@ -77,4 +77,13 @@ std::string keys_markdown(const std::vector<KeyDoc>& keys) {
   return s;
 }
 
+void KeyLister::number_or_word(const char* key, double& x, int& word, const std::vector<std::string>& words,
+                               Unit u, Range r, const char* doc) {
+  std::string allowed = r.describe();
+  for (const auto& w : words) allowed += (allowed.empty() ? "" : " or ") + w;
+  const bool is_word = word >= 0 && word < static_cast<int>(words.size());
+  add(key, "number or word", unit_symbol(u), allowed,
+      is_word ? words[static_cast<std::size_t>(word)] : format_number(x, u), doc);
+}
+
 }  // namespace biped::config

@@ -85,6 +85,20 @@ class KeyLister {
     add_section(key, doc, present ? "given" : "~ (none)");
     section_fn(key, doc, fn);
   }
+  template <class T>
+  void list_of(const char* key, std::vector<T>& items, const char* doc) {
+    add(key, "list of maps", "", "each item a map of the keys below", std::to_string(items.size()) + " items", doc);
+    path_.emplace_back(std::string(key) + "[]");
+    T item{};
+    visit(*this, item);
+    path_.pop_back();
+  }
+  void text(const char* key, std::string& s, bool (*)(const std::string&), const std::string& expected,
+            const char* doc) {
+    add(key, "name", "", expected, s.empty() ? "—" : s, doc);
+  }
+  void number_or_word(const char* key, double& x, int& word, const std::vector<std::string>& words, Unit u,
+                      Range r, const char* doc);
   template <class F>
   void on_load(F&&) {}
 

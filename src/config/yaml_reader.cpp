@@ -586,4 +586,53 @@ int YamlReader::read_choice(const char* key, const std::vector<std::string>& nam
   fail_value(path_of(key), *e, expected_choice(names));
 }
 
+std::ptrdiff_t YamlReader::open_list(const char* key) {
+  const Entry* e = take(key);
+  if (!e) return -1;
+  const auto path = path_of(key);
+  if (!e->value.IsNull() && !e->value.IsSequence()) fail_value(path, *e, "a list of maps (- key: value ...)");
+  lists_.push_back({path, e->value});
+  return e->value.IsNull() ? 0 : static_cast<std::ptrdiff_t>(e->value.size());
+}
+
+void YamlReader::open_item(std::size_t i) {
+  const ListFrame& l = lists_.back();
+  Frame f;
+  f.path = l.path;
+  f.path.push_back("[" + std::to_string(i) + "]");
+  f.node = l.node[i];
+  if (!f.node.IsMap())
+    fail(f.path, f.node.Mark(), fmt::format("got {}; expected a map (an item of the list)", describe_value(f.node)));
+  f.entries = entries_of(f.node, f.path);
+  stack_.push_back(std::move(f));
+}
+
+void YamlReader::text(const char* key, std::string& s, bool (*valid)(const std::string&),
+                      const std::string& expected, const char*) {
+  const Entry* e = take(key);
+  if (!e) return;
+  if (!e->value.IsScalar() || !valid(e->value.Scalar())) fail_value(path_of(key), *e, expected);
+  s = e->value.Scalar();
+}
+
+void YamlReader::number_or_word(const char* key, double& x, int& word, const std::vector<std::string>& words,
+                                Unit u, Range r, const char*) {
+  const Entry* e = take(key);
+  if (!e) return;
+  if (e->value.IsScalar())
+    for (std::size_t i = 0; i < words.size(); ++i)
+      if (e->value.Scalar() == words[i]) {
+        word = static_cast<int>(i);
+        return;
+      }
+  double y = 0.0;
+  if (!parse_number(e->value, y) || !r.contains(y)) {
+    std::string w;
+    for (const auto& s : words) w += (w.empty() ? "" : " or ") + ("\"" + s + "\"");
+    fail_value(path_of(key), *e, expected_number(u, r) + (w.empty() ? "" : ", or " + w));
+  }
+  x = y * unit_scale(u);
+  word = -1;
+}
+
 }  // namespace biped::config

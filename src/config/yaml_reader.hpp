@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -126,6 +127,29 @@ class YamlReader {
     if (o == Opened::kWrongType) fail_not_a_map();
     close_section();
   }
+  // A list of maps (v.list_of): each item starts from T{} and is read with visit(v, item);
+  // absent keeps `items`, null or [] empties it, anything else replaces it whole.
+  template <class T>
+  void list_of(const char* key, std::vector<T>& items, const char* doc) {
+    const std::ptrdiff_t n = open_list(key);
+    if (n < 0) return;
+    std::vector<T> read;
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      open_item(static_cast<std::size_t>(i));
+      T item{};
+      visit(*this, item);
+      close_section();
+      read.push_back(std::move(item));
+    }
+    lists_.pop_back();
+    items = std::move(read);
+  }
+  // A name (a string) that valid() accepts; `expected` says what is.
+  void text(const char* key, std::string& s, bool (*valid)(const std::string&), const std::string& expected,
+            const char* doc);
+  // A number (in unit u, range r) or one of `words` (word = its index; -1: a number was given).
+  void number_or_word(const char* key, double& x, int& word, const std::vector<std::string>& words, Unit u,
+                      Range r, const char* doc);
   // Runs now, in visit order, while loading only (derived values, e.g. scaling the body).
   template <class F>
   void on_load(F&& fn) {
@@ -147,6 +171,12 @@ class YamlReader {
   };
   enum class Opened { kAbsent, kNull, kMap, kWrongType };
 
+  struct ListFrame {
+    std::vector<std::string> path;
+    YAML::Node node;
+  };
+  std::ptrdiff_t open_list(const char* key);  // items in the list; -1 when absent
+  void open_item(std::size_t i);
   void open_root();
   Opened open_section(const char* key);
   void close_section();
@@ -164,6 +194,7 @@ class YamlReader {
   YAML::Node root_;
   Origin origin_;
   std::vector<Frame> stack_;
+  std::vector<ListFrame> lists_;
 };
 
 // Dotted form of a path: {"joints", "left_knee", "range", "[1]"} → "joints.left_knee.range[1]".

@@ -82,4 +82,25 @@ void YamlWriter::close(std::size_t header_end) {
   if (out_.size() == header_end) out_.insert(out_.size() - 1, " {}");
 }
 
+void YamlWriter::item_lines(const std::string& item_yaml) {
+  std::size_t start = 0;
+  bool first = true;
+  while (start < item_yaml.size()) {
+    std::size_t end = item_yaml.find('\n', start);
+    if (end == std::string::npos) end = item_yaml.size();
+    out_ += indent() + (first ? "- " : "  ") + item_yaml.substr(start, end - start) + "\n";
+    first = false;
+    start = end + 1;
+  }
+}
+
+void YamlWriter::number_or_word(const char* key, double& x, int& word, const std::vector<std::string>& words,
+                                Unit u, Range r, const char* doc) {
+  std::string allowed = r.describe();
+  for (const auto& w : words) allowed += (allowed.empty() ? "" : " or ") + w;
+  const bool is_word = word >= 0 && word < static_cast<int>(words.size());
+  put(key, is_word ? words[static_cast<std::size_t>(word)] : format_number(x, u), doc, is_word ? "" : unit_symbol(u),
+      allowed);
+}
+
 }  // namespace biped::config

@@ -83,10 +83,31 @@ class YamlWriter {
       put(key, "~", doc, "", "a map, or ~ for none");
     }
   }
+  template <class T>
+  void list_of(const char* key, std::vector<T>& items, const char* doc) {
+    if (items.empty()) {
+      put(key, "[]", doc, "", "a list of maps");
+      return;
+    }
+    const std::size_t at = open(key, doc);
+    for (auto& item : items) {
+      YamlWriter w(false);
+      visit(w, item);
+      item_lines(w.str());
+    }
+    close(at);
+  }
+  void text(const char* key, std::string& s, bool (*)(const std::string&), const std::string& expected,
+            const char* doc) {
+    put(key, s, doc, "", expected);
+  }
+  void number_or_word(const char* key, double& x, int& word, const std::vector<std::string>& words, Unit u,
+                      Range r, const char* doc);
   template <class F>
   void on_load(F&&) {}
 
  private:
+  void item_lines(const std::string& item_yaml);  // one list item: "- " before its first line
   static std::string fmt_choice(const char* name, const char* doc);
   void put(const char* key, const std::string& value, const std::string& doc, const std::string& unit,
            const std::string& allowed);
