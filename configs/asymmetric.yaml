@@ -1,0 +1,51 @@
+# Sect. 3.3.2, Fig. 14: asymmetric walking. The paper: the left leg took large steps (S 0.89 m,
+# T 0.42 s), the right leg small ones (S 0.58 m, T 0.46 s), walking speed 1.23 m/s; S and V_TO
+# were the commands (Sect. 3.3.2), but the paper gives only S and T per leg, not V_TO.
+#
+# V_TO per leg, as we chose it: the V_TO that App. B (gait/reconstruction.hpp) reconstructs
+# from the paper's (S, T) of that leg's step, from the walking start below (a swing start on
+# the right foot at 1.25 m/s), times 1.25/1.495 = 0.836 — the factor that makes the same
+# computation give the paper's own pairing of the basic gait (S 0.75 m, T 0.42 s -> V_TO
+# 1.25 m/s; from this start it gives 1.495): left S 0.89, T 0.42 -> 1.624 x 0.836 = 1.36 m/s;
+# right S 0.58, T 0.46 -> 1.251 x 0.836 = 1.05 m/s. gait.<leg>.push_off_speed is the CoM
+# speed at that leg's toe-off, the start of its swing, which is what App. B's T depends on.
+# Check of the pairing: stride 0.89 + 0.58 = 1.47 m in 0.42 + 0.46 + 2 x 0.17 s = 1.22 s is
+# 1.20 m/s, near the paper's 1.23.
+#
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
+#
+#   build/biped simulate configs/asymmetric.yaml --json
+controller:
+  type: qdmc
+  sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
+  move_suppression: {hip: 1, knee: 1, ankle: 1, push_off_ankle: 0.2}   # λ, Eq. 11b (not given by the paper)
+  torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
+initial_state:
+  posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
+  walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
+    stance_leg: right
+    speed: 1.25
+    stance_leg_angle: 15
+    swing_thigh_angle: -15
+    swing_knee_flexion: 40
+    swing_knee_flexion_rate: 3
+    swing_thigh_rate: 3
+gait:
+  step_length: ~             # CHANGED: per leg below
+  push_off_speed: ~          # CHANGED: per leg below
+  step_time: ~               # reconstructed
+  right: {step_length: 0.58, push_off_speed: 1.05, step_time: ~}   # CHANGED: the short step (paper T 0.46 s)
+  left: {step_length: 0.89, push_off_speed: 1.36, step_time: ~}    # CHANGED: the long step (paper T 0.42 s)
+  double_support_time: 0.17  # s
+  trunk_angle: 0             # deg
+  cycles: 10
+  # Two objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
+  # defaults): the back knee flexed at the end of double support (human toe-off ≈ 40°),
+  # without which the swing starts with the toe on the ground; and the stance foot kept flat
+  # in the swing phase (as the paper's model does), without which the stance ankle becomes a
+  # lever for the swing objectives and the foot rocks on its heel. With both, the walk goes
+  # from two steps to five before it falls.
+  back_knee_flexion_at_toe_off: 35   # deg
+  back_knee_weight: 300              # γ per rad
+  stance_foot_flat_weight: 300       # γ per rad

@@ -1,0 +1,55 @@
+# Sect. 3.2.3: walking with a passive left ankle (as Sect. 3.2.2: K 173, D 0.88) and a passive
+# left knee, locked in the left stance phase (K 333 N m/rad, D 9 N m s/rad) and free otherwise
+# (K 55, D 7; the paper says "the stiffness around the ankle is K = 55 N m/rad ... D = 7" for
+# the unlocked knee, which we read as the knee's). V_TO is commanded per leg, 1.1 m/s for the
+# right and 1.0 m/s for the left toe-off (with the same V_TO for both the paper's model became
+# unstable); S 0.75 m (the paper gives no S for this experiment: the basic gait's).
+# Paper: walking speed 1.03 m/s, S 0.56 m right and 0.67 m left, T 0.38 s both. Fig. 11.
+#
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
+#
+#   build/biped simulate configs/passive_knee_ankle.yaml --json
+joints:                      # CHANGED
+  left_knee:                 # passive, locked in the left stance phase (stiff spring, large damper)
+    actuated: false          # and free otherwise (Sect. 3.2.3)
+    stiffness: 55            # N m/rad, free (paper: "the stiffness around the ankle is K = 55", read as the knee's)
+    damping: 7               # N m s/rad, free
+    stance: {stiffness: 333, damping: 9}   # locked while the left leg is the stance leg
+  left_ankle:                # passive as in Sect. 3.2.2
+    actuated: false
+    stiffness: 173           # N m/rad
+    damping: 0.88            # N m s/rad
+controller:
+  type: qdmc
+  sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
+  move_suppression: {hip: 1, knee: 1, ankle: 1, push_off_ankle: 0.2}   # λ, Eq. 11b (not given by the paper)
+  torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
+initial_state:
+  posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
+  walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
+    stance_leg: right
+    speed: 1.25
+    stance_leg_angle: 15
+    swing_thigh_angle: -15
+    swing_knee_flexion: 40
+    swing_knee_flexion_rate: 3
+    swing_thigh_rate: 3
+gait:
+  step_length: 0.75          # m (S)
+  push_off_speed: 1.25       # m/s (V_TO); overridden per leg below
+  right: {push_off_speed: 1.1}   # CHANGED: V_TO at the right toe-off (Sect. 3.2.3)
+  left: {push_off_speed: 1.0}    # CHANGED: V_TO at the left toe-off
+  step_time: ~               # reconstructed
+  double_support_time: 0.17  # s
+  trunk_angle: 0             # deg
+  cycles: 10
+  # Two objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
+  # defaults): the back knee flexed at the end of double support (human toe-off ≈ 40°),
+  # without which the swing starts with the toe on the ground; and the stance foot kept flat
+  # in the swing phase (as the paper's model does), without which the stance ankle becomes a
+  # lever for the swing objectives and the foot rocks on its heel. With both, the walk goes
+  # from two steps to five before it falls.
+  back_knee_flexion_at_toe_off: 35   # deg
+  back_knee_weight: 300              # γ per rad
+  stance_foot_flat_weight: 300       # γ per rad

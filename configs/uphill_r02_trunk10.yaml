@@ -1,0 +1,44 @@
+# Sect. 3.3.1, Fig. 13: walking up a slope r = 0.2 (11.3°) with the trunk leaning 10° forward
+# (gait.trunk_angle 10, and the walking start leaning the same), which moves the CoM towards
+# the front foot; S 0.75 m and V_TO 1.25 m/s commanded (the paper gives no other values).
+# Paper: walking speed 1.05 m/s, S 0.62 m, E_m 6.5 J/(kg m). Upright on this slope it falls
+# backwards (configs/uphill_r02_upright.yaml).
+#
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
+#
+#   build/biped simulate configs/uphill_r02_trunk10.yaml --json
+controller:
+  type: qdmc
+  sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
+  move_suppression: {hip: 1, knee: 1, ankle: 1, push_off_ankle: 0.2}   # λ, Eq. 11b (not given by the paper)
+  torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
+ground:                      # CHANGED
+  slope: 0.2                 # r: ground y = r x (11.3° uphill)
+initial_state:
+  posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
+  walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
+    stance_leg: right
+    speed: 1.25
+    stance_leg_angle: 15
+    swing_thigh_angle: -15
+    swing_knee_flexion: 40
+    swing_knee_flexion_rate: 3
+    swing_thigh_rate: 3
+    trunk_angle: 10          # CHANGED: start leaning as commanded
+gait:
+  step_length: 0.75          # m (S)
+  push_off_speed: 1.25       # m/s (V_TO)
+  step_time: ~               # reconstructed
+  double_support_time: 0.17  # s
+  trunk_angle: 10            # deg, forward lean: CHANGED (Sect. 3.3.1)
+  cycles: 10
+  # Two objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
+  # defaults): the back knee flexed at the end of double support (human toe-off ≈ 40°),
+  # without which the swing starts with the toe on the ground; and the stance foot kept flat
+  # in the swing phase (as the paper's model does), without which the stance ankle becomes a
+  # lever for the swing objectives and the foot rocks on its heel. With both, the walk goes
+  # from two steps to five before it falls.
+  back_knee_flexion_at_toe_off: 35   # deg
+  back_knee_weight: 300              # γ per rad
+  stance_foot_flat_weight: 300       # γ per rad
