@@ -83,6 +83,11 @@ if(BIPED_BUILD_TESTS)
   # the figure script on a walking and a passive run (skips without Debian's numpy/h5py/matplotlib)
   add_test(NAME ScriptPlotGait COMMAND bash ${CMAKE_SOURCE_DIR}/tests/scripts/test_plot_gait.sh)
   set_tests_properties(ScriptPlotGait PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 300)
+  # scripts/reproduce.py: the report's statuses, and a quick run of two experiments (about 5 s;
+  # skips without Debian's numpy/h5py)
+  add_test(NAME ScriptReproduce COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_reproduce.py)
+  set_tests_properties(ScriptReproduce PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 120
+                       SKIP_RETURN_CODE 77)
   # the sweep killed 20 times with SIGKILL and resumed (about 40 s; skips without h5py)
   add_test(NAME ScriptKillTrial COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/kill_trial.sh)
   set_tests_properties(ScriptKillTrial PROPERTIES ENVIRONMENT "BIPED=$<TARGET_FILE:biped>" TIMEOUT 300

@@ -1,0 +1,498 @@
+#!/usr/bin/python3
+"""Run the experiments of van der Kooij et al. (2003), Sects. 3.1-3.3, and compare them with
+the paper.
+
+Usage: /usr/bin/python3 scripts/reproduce.py [--biped PATH] [--out DIR] [--only NAME,...]
+                                             [--quick] [--set KEY=VALUE ...] [--no-plots]
+
+For every experiment (EXPERIMENTS below: the basic gait and configs/<name>.yaml of Sects. 3.2
+and 3.3) it runs
+
+    BIPED simulate configs/<name>.yaml --json -o DIR/<name>.h5 [--set ...]
+
+reads the JSON summary it prints and the HDF5 file it writes, draws the run with
+scripts/plot_gait.py into DIR/<name>_*.png, and writes DIR/reproduction.md: one table
+(experiment, quantity, paper, biped, difference, status), the peak active torques of the basic
+gait beside the paper's (Sect. 3.2.1), the outcome of every run with its message, the figures
+drawn, and the wall time of the whole reproduction.
+
+Status of a quantity:
+  reproduced (within 10 %)   the run walked all its cycles and the measured value is within
+                             10 % of the paper's (a qualitative outcome: it is the paper's)
+  differs (+x %)             the run walked, the value is not within 10 %
+  not reached: fell at t = ... s after N steps (message)
+                             the run did not walk its cycles; the biped column then shows
+                             what was measured before the fall (a transient, not a gait), or
+                             "—" when nothing could be measured
+  reproduced (fell ...)      for the experiment whose paper outcome is a fall
+
+--quick: each walk gets `--set gait.cycles=1` (a short run, for tests), plots are skipped.
+Exit codes: 0 the report was written (whatever the walks did: a fall is a result); 1 a run
+could not be made or read (no binary, a crash, no JSON); 2 bad usage.
+Needs /usr/bin/python3 with numpy and h5py (Debian: python3-h5py).
+"""
+import argparse
+import json
+import math
+import os
+import platform
+import re
+import subprocess
+import sys
+import time
+
+try:
+    import numpy as np
+    import h5py
+except ImportError as e:
+    print(f"reproduce.py: {e}; run it with Debian's interpreter: /usr/bin/python3 scripts/reproduce.py",
+          file=sys.stderr)
+    sys.exit(2)
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+TOLERANCE = 0.10  # "reproduced": within 10 % of the paper's value
+
+# ---- the experiments -----------------------------------------------------------------------
+# quantity: (label, json key or a function of the run, paper value, unit). A paper value that
+# is a string is a qualitative outcome, compared by the function named in `check`.
+
+
+def Q(label, key, paper, unit=""):
+    return {"label": label, "key": key, "paper": paper, "unit": unit}
+
+
+EXPERIMENTS = [
+    {"name": "basic_gait", "section": "3.1", "title": "basic gait (S 0.75 m, V_TO 1.25 m/s)",
+     "quantities": [Q("step length S", "step_length", 0.75, "m"),
+                    Q("push-off speed V_TO", "push_off_speed", 1.25, "m/s"),
+                    Q("step time T", "step_time", 0.42, "s"),
+                    Q("walking speed", "mean_speed", 1.28, "m/s"),
+                    Q("E_m", "E_m", 1.79, "J/(kg m)"),
+                    Q("positive work per cycle", "work_positive", 216.0, "J"),
+                    Q("negative work per cycle", "work_negative", -164.0, "J"),
+                    Q("cyclic gait", "cyclic", "yes")]},
+    {"name": "torque_limits_60", "section": "3.2.1", "title": "|u| < 60 N m",
+     "quantities": [Q("push-off speed V_TO", "push_off_speed", 1.18, "m/s"),
+                    Q("walking speed", "mean_speed", 1.14, "m/s"),
+                    Q("step length S", "step_length", 0.70, "m"),
+                    Q("cyclic gait", "cyclic", "yes")]},
+    {"name": "passive_ankle", "section": "3.2.2", "title": "passive left ankle (K 173, D 0.88)",
+     "quantities": [Q("walking speed", "mean_speed", 1.13, "m/s"),
+                    Q("step length S", "step_length", 0.78, "m"),
+                    Q("step time T right", "step_time_right", 0.50, "s"),
+                    Q("step time T left", "step_time_left", 0.55, "s")]},
+    {"name": "passive_knee_ankle", "section": "3.2.3",
+     "title": "passive left knee (locked in stance) and ankle, V_TO 1.1 / 1.0 m/s",
+     "quantities": [Q("walking speed", "mean_speed", 1.03, "m/s"),
+                    Q("step length S right", "step_length_right", 0.56, "m"),
+                    Q("step length S left", "step_length_left", 0.67, "m"),
+                    Q("step time T", "step_time", 0.38, "s")]},
+    {"name": "passive_ankle_T_V", "section": "3.2.2",
+     "title": "passive left ankle, T 0.42 s and V_TO 1.25 m/s commanded",
+     "quantities": [Q("step times right/left", "symmetric_T", "symmetric"),
+                    Q("step lengths right/left", "asymmetric_S", "asymmetric")]},
+    {"name": "uphill_r01_shank", "section": "3.3.1",
+     "title": "slope r 0.1, shank vertical at heel contact",
+     "quantities": [Q("walking speed", "mean_speed", 1.05, "m/s"),
+                    Q("step length S", "step_length", 0.51, "m"),
+                    Q("E_m", "E_m", 5.27, "J/(kg m)")]},
+    {"name": "uphill_r02_trunk10", "section": "3.3.1", "title": "slope r 0.2, trunk 10° forward",
+     "quantities": [Q("walking speed", "mean_speed", 1.05, "m/s"),
+                    Q("step length S", "step_length", 0.62, "m"),
+                    Q("E_m", "E_m", 6.5, "J/(kg m)")]},
+    {"name": "uphill_r02_upright", "section": "3.3.1", "title": "slope r 0.2, trunk upright",
+     "quantities": [Q("outcome", "falls_backwards", "falls backwards")]},
+    {"name": "asymmetric", "section": "3.3.2", "title": "asymmetric steps (Fig. 14)",
+     "quantities": [Q("step length S left", "step_length_left", 0.89, "m"),
+                    Q("step length S right", "step_length_right", 0.58, "m"),
+                    Q("step time T left", "step_time_left", 0.42, "s"),
+                    Q("step time T right", "step_time_right", 0.46, "s"),
+                    Q("walking speed", "mean_speed", 1.23, "m/s")]},
+]
+
+# Sect. 3.2.1: peak active torques of the basic gait without the 60 N m limit, N m, in the
+# paper's sign convention (Figs. 9-11: hip flexion negative, knee flexion and ankle plantar
+# flexion positive). biped's torques act in the direction of increasing joint angle (hip
+# flexion +, knee extension +, ankle dorsiflexion +): the opposite sign at every joint.
+PAPER_PEAK_TORQUES = {"hip": (92.0, -118.0), "knee": (17.0, -66.0), "ankle": (140.0, -7.0)}
+
+# Figures drawn by plot_gait.py that each experiment's report points to.
+FIGURES = {"3.1": ["stick", "moments"], "3.2.1": ["moments", "stick"], "3.2.2": ["moments", "stick"],
+           "3.2.3": ["moments", "stick"], "3.3.1": ["stick"], "3.3.2": ["stick"]}
+
+
+# ---- measuring -----------------------------------------------------------------------------
+
+def number(x):
+    return x if isinstance(x, (int, float)) and x is not None and math.isfinite(x) else None
+
+
+def landed_steps(run):
+    return [s for s in run.get("steps_detail", []) if number(s.get("t_heel_contact")) and s["t_heel_contact"] > 0]
+
+
+def step_means(run):
+    """Per-side means of S and T over the landed steps (their swing's toe-off to heel contact)."""
+    out = {}
+    for side in ("right", "left"):
+        st = [s for s in landed_steps(run) if s["swing"] == side]
+        out[f"S_{side}"] = float(np.mean([s["step_length"] for s in st])) if st else None
+        out[f"T_{side}"] = float(np.mean([s["t_heel_contact"] - s["t_toe_off"] for s in st])) if st else None
+    return out
+
+
+def falls_backwards(h5path):
+    """True when the run ended moving backwards: the CoM's horizontal velocity averaged over
+    the last 0.2 s is negative, or the trunk leans backwards (φ_trunk > 0) past 30°."""
+    with h5py.File(h5path, "r") as f:
+        t = f["runs/0/time"][()]
+        v = f["runs/0/com_velocity"][()][:, 0]
+        q = f["runs/0/q"][()]
+    tail = t >= t[-1] - 0.2
+    return bool(np.mean(v[tail]) < 0.0 or q[-1, 2] > math.radians(30.0)), float(np.mean(v[tail])), \
+        float(math.degrees(q[-1, 2]))
+
+
+def speed_to_last_contact(h5path, run):
+    """(mean CoM horizontal speed from t = 0 to the last heel contact, that time), or None."""
+    steps = landed_steps(run)
+    if not steps:
+        return None
+    t_hc = max(s["t_heel_contact"] for s in steps)
+    with h5py.File(h5path, "r") as f:
+        t = f["runs/0/time"][()]
+        x = f["runs/0/com"][()][:, 0]
+    k = int(np.searchsorted(t, t_hc))
+    k = min(k, len(t) - 1)
+    return (float((x[k] - x[0]) / (t[k] - t[0])), float(t[k])) if t[k] > t[0] else None
+
+
+def value_of(key, run):
+    """The biped's value of one quantity; (value, text) with text for qualitative ones."""
+    if key == "cyclic":
+        return None, ("yes" if run["status"] == "walked" else "no")
+    if key == "symmetric_T":
+        m = step_means(run)
+        if m["T_right"] is None or m["T_left"] is None:
+            return None, "—"
+        return None, f"T {m['T_right']:.3f} / {m['T_left']:.3f} s"
+    if key == "asymmetric_S":
+        m = step_means(run)
+        if m["S_right"] is None or m["S_left"] is None:
+            return None, "—"
+        return None, f"S {m['S_right']:.3f} / {m['S_left']:.3f} m"
+    if key == "falls_backwards":
+        if run["status"] == "walked":
+            return None, "walked"
+        back, v, trunk = run["_falls_backwards"]
+        return None, f"fell {'backwards' if back else 'forwards'} (CoM {v:+.2f} m/s, trunk {trunk:+.0f}° at the end)"
+    if run["status"] == "walked":
+        return number(run.get(key)), None
+    # the walk fell: S, T, V_TO from the steps that landed, the speed from the CoM between the
+    # start and the last heel contact; the energies from the cycles measured before the fall
+    if key in ("E_m", "work_positive", "work_negative"):
+        n = run.get("cycles_measured", 0)
+        if n >= 1 and number(run.get(key)) is not None:
+            return number(run.get(key)), f"{n} cycle{'s' if n != 1 else ''} before the fall"
+        return None, None
+    m = step_means(run)
+    steps = landed_steps(run)
+    if key in ("step_length", "step_time") and steps:
+        vals = [s["step_length"] if key == "step_length" else s["t_heel_contact"] - s["t_toe_off"] for s in steps]
+        return float(np.mean(vals)), f"mean of {len(vals)} landed step{'s' if len(vals) != 1 else ''}"
+    for side in ("right", "left"):
+        if key == f"step_length_{side}" and m[f"S_{side}"] is not None:
+            return m[f"S_{side}"], "mean of its landed steps"
+        if key == f"step_time_{side}" and m[f"T_{side}"] is not None:
+            return m[f"T_{side}"], "mean of its landed steps"
+    if key == "push_off_speed":
+        # the first step's V_TO is the walking start's speed, not a push-off
+        v = [s["push_off_speed"] for s in run.get("steps_detail", [])[1:] if number(s.get("push_off_speed"))]
+        if v:
+            return float(np.mean(v)), f"mean of {len(v)} push-off{'s' if len(v) != 1 else ''}"
+    if key == "mean_speed" and run.get("_speed_to_last_contact"):
+        v, t = run["_speed_to_last_contact"]
+        return v, f"CoM, t = 0 to the last heel contact at {t:.2f} s"
+    return None, None
+
+
+def qualitative_ok(key, run):
+    if key == "cyclic":
+        return run["status"] == "walked"
+    if key == "symmetric_T":
+        m = step_means(run)
+        return m["T_right"] is not None and m["T_left"] is not None and abs(m["T_right"] - m["T_left"]) <= 0.02
+    if key == "asymmetric_S":
+        m = step_means(run)
+        return m["S_right"] is not None and m["S_left"] is not None and abs(m["S_right"] - m["S_left"]) > 0.02
+    if key == "falls_backwards":
+        return run["status"] != "walked" and run["_falls_backwards"][0]
+    raise KeyError(key)
+
+
+def fell_text(run):
+    n = len(landed_steps(run))
+    return (f"not reached: {run['status']} at t = {run['t_end']:.2f} s after {n} step{'s' if n != 1 else ''} "
+            f"({reason(run.get('message') or run['status'])})")
+
+
+def reason(msg):
+    """The walker's message without its details: up to ' at t =' or the first ':'; numbers
+    such as 60.000000 shortened."""
+    msg = " ".join(str(msg).split())
+    cut = [i for i in (msg.find(" at t ="), msg.find(":")) if i > 0]
+    msg = msg[: min(cut)] if cut else msg
+    return re.sub(r"(\d+\.\d*?)0+\b", lambda m: m.group(1).rstrip("."), msg)
+
+
+def short(msg, n=70):
+    msg = " ".join(str(msg).split())
+    return msg if len(msg) <= n else msg[: n - 1] + "…"
+
+
+def status_of(q, value, text, run):
+    """(difference text, status text) of one quantity of one run."""
+    walked = run["status"] == "walked"
+    if isinstance(q["paper"], str):
+        if q["key"] == "falls_backwards":
+            if walked:
+                return "", "differs: it walked"
+            ok = qualitative_ok(q["key"], run)
+            return "", (f"reproduced ({run['status']} at t = {run['t_end']:.2f} s)" if ok else
+                        f"differs: fell, but not backwards ({reason(run.get('message', ''))})")
+        if not walked and q["key"] != "cyclic":
+            return "", fell_text(run)
+        return "", ("reproduced" if qualitative_ok(q["key"], run) else
+                    (fell_text(run) if not walked else "differs"))
+    if value is None:
+        return "—", (fell_text(run) if not walked else "not measured")
+    diff = (value - q["paper"]) / abs(q["paper"])
+    dtext = f"{diff * 100:+.0f} %"
+    if not walked:
+        return dtext, fell_text(run)
+    return dtext, (f"reproduced (within {TOLERANCE * 100:.0f} %)" if abs(diff) <= TOLERANCE else f"differs ({dtext})")
+
+
+def fmt_value(v, unit):
+    if v is None:
+        return "—"
+    digits = 1 if unit == "J" else (2 if unit == "J/(kg m)" else 3)
+    return f"{v:.{digits}f} {unit}".strip()
+
+
+def rows_of(exp, run):
+    """Table rows (experiment, quantity, paper, biped, difference, status) of one run."""
+    rows = []
+    for q in exp["quantities"]:
+        value, text = value_of(q["key"], run)
+        diff, status = status_of(q, value, text, run)
+        paper = q["paper"] if isinstance(q["paper"], str) else fmt_value(q["paper"], q["unit"])
+        if isinstance(q["paper"], str):
+            biped = text
+        else:
+            biped = fmt_value(value, q["unit"]) + (f" ({text})" if text and value is not None else "")
+        rows.append((f"{exp['section']} {exp['name']}", q["label"], paper, biped, diff, status))
+    return rows
+
+
+def peak_torques(h5path, t_max=None):
+    """{joint: (max, min)} of the active torques u over both sides, in the paper's sign
+    convention (the negative of biped's), up to t_max (s) when given."""
+    with h5py.File(h5path, "r") as f:
+        t = f["runs/0/time"][()]
+        u = f["runs/0/u"][()]
+    if t_max is not None:
+        u = u[t <= t_max]
+    out = {}
+    for j, name in enumerate(("hip", "knee", "ankle")):
+        paper_sign = -np.concatenate([u[:, j], u[:, j + 3]])
+        out[name] = (float(paper_sign.max()), float(paper_sign.min()))
+    return out
+
+
+def second_step_end(h5path):
+    """The end of the second step's double support (s), or None."""
+    with h5py.File(h5path, "r") as f:
+        if "runs/0/steps/t_next_toe_off" not in f:
+            return None
+        t = f["runs/0/steps/t_next_toe_off"][()]
+    return float(t[1]) if len(t) > 1 and t[1] > 0 else None
+
+
+# ---- the report ----------------------------------------------------------------------------
+
+def md_table(header, rows):
+    def cell(x):
+        return str(x).replace("|", "\\|")
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(cell(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def report(results, peaks, wall_s, meta):
+    """The text of reproduction.md. results: list of (exp, run or None, error); peaks: None or
+    (whole_run, first_two_steps, t_two_steps)."""
+    rows = []
+    for exp, run, err in results:
+        if run is None:
+            for q in exp["quantities"]:
+                paper = q["paper"] if isinstance(q["paper"], str) else fmt_value(q["paper"], q["unit"])
+                rows.append((f"{exp['section']} {exp['name']}", q["label"], paper, "—", "—", f"not run: {err}"))
+        else:
+            rows.extend(rows_of(exp, run))
+    out = ["# Reproduction of van der Kooij et al. (2003), Sects. 3.1–3.3", ""]
+    out.append(f"Made by `{meta['command']}` on {meta['when']} ({meta['machine']}), biped {meta['version']}; "
+               f"wall time of the whole run {wall_s:.0f} s.")
+    out.append(f"A quantity is *reproduced* when the run walked all its cycles and the value is within "
+               f"{TOLERANCE * 100:.0f} % of the paper's; the biped column of a run that fell shows what was "
+               "measured before the fall (a transient, not a steady gait).")
+    if meta.get("quick"):
+        out.append("")
+        out.append("**Quick mode** (`--quick`: one gait cycle per walk): not the reproduction.")
+    out += ["", md_table(("experiment", "quantity", "paper", "biped", "difference", "status"), rows), ""]
+    if peaks is not None:
+        whole, two, t2 = peaks
+        out.append("## Peak active torques of the basic gait (Sect. 3.2.1: \"without limits\")")
+        out.append("")
+        out.append("In the paper's sign convention (hip flexion −, knee flexion +, ankle plantar flexion +; "
+                   "biped's torques have the opposite sign at every joint). biped's basic gait runs with "
+                   "`controller.torque_limit: 250`, which its torques do not reach unless the column says 250.")
+        out.append("")
+        prow = []
+        for j in ("hip", "knee", "ankle"):
+            p = PAPER_PEAK_TORQUES[j]
+            a = two[j] if two else (None, None)
+            prow.append((j, f"{p[0]:.0f} / {p[1]:.0f}",
+                         f"{a[0]:.0f} / {a[1]:.0f}" if two else "—",
+                         f"{whole[j][0]:.0f} / {whole[j][1]:.0f}"))
+        label2 = f"biped, first two steps (t ≤ {t2:.2f} s)" if two else "biped, first two steps"
+        out.append(md_table(("joint", "paper max / min (N m)", label2 + " max / min", "biped, whole run max / min"),
+                            prow))
+        out.append("")
+    out.append("## Runs")
+    out.append("")
+    for exp, run, err in results:
+        if run is None:
+            out.append(f"- **{exp['name']}** (Sect. {exp['section']}, {exp['title']}): not run: {err}")
+            continue
+        n = len(landed_steps(run))
+        line = (f"- **{exp['name']}** (Sect. {exp['section']}, {exp['title']}): {run['status']} at "
+                f"t = {run['t_end']:.2f} s, {n} steps landed, {run.get('cycles', 0)} cycles; "
+                f"{run['_wall_s']:.1f} s wall; `{run['output']}`")
+        if run.get("message"):
+            line += f". Message: {' '.join(str(run['message']).split())}"
+        figs = [f"`{os.path.basename(p)}`" for p in run.get("_figures", [])]
+        if figs:
+            line += ". Figures: " + ", ".join(figs)
+        out.append(line)
+    out.append("")
+    return "\n".join(out)
+
+
+# ---- running -------------------------------------------------------------------------------
+
+def run_experiment(exp, args):
+    config = os.path.join(ROOT, "configs", exp["name"] + ".yaml")
+    out_h5 = os.path.join(args.out, exp["name"] + ".h5")
+    if not os.path.isfile(config):
+        return None, f"no config {os.path.relpath(config, ROOT)}"
+    cmd = [args.biped, "simulate", config, "--json", "-o", out_h5]
+    sets = list(args.set or [])
+    if args.quick:
+        sets.append("gait.cycles=1")
+    for s in sets:
+        cmd += ["--set", s]
+    t0 = time.monotonic()
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    wall = time.monotonic() - t0
+    if p.returncode not in (0, 1):
+        return None, f"biped simulate exited {p.returncode}: {short(p.stderr.strip(), 200)}"
+    try:
+        run = json.loads(p.stdout)
+    except json.JSONDecodeError:
+        return None, f"biped simulate printed no JSON (exit {p.returncode}): {short(p.stderr.strip(), 200)}"
+    run["_wall_s"] = wall
+    run["output"] = os.path.relpath(out_h5, ROOT) if out_h5.startswith(ROOT) else out_h5
+    run["_speed_to_last_contact"] = speed_to_last_contact(out_h5, run)
+    if "falls_backwards" in [q["key"] for q in exp["quantities"]]:
+        run["_falls_backwards"] = falls_backwards(out_h5)
+    run["_figures"] = []
+    if not args.no_plots and not args.quick:
+        pp = subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_gait.py"), out_h5, "--out", args.out],
+                            cwd=ROOT, capture_output=True, text=True)
+        if pp.returncode == 0:
+            stem = os.path.join(args.out, exp["name"])
+            run["_figures"] = [f"{stem}_{k}.png" for k in FIGURES.get(exp["section"], ["stick"])
+                               if os.path.exists(f"{stem}_{k}.png")]
+        else:
+            print(f"reproduce.py: plot_gait.py {out_h5} failed: {short(pp.stderr.strip(), 200)}", file=sys.stderr)
+    return run, None
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--biped", default=os.environ.get("BIPED", os.path.join(ROOT, "build", "biped")),
+                    help="the biped binary (default $BIPED or build/biped)")
+    ap.add_argument("--out", default=os.path.join(ROOT, "output"), help="folder for files and the report")
+    ap.add_argument("--only", help="comma-separated experiment names (default: all)")
+    ap.add_argument("--quick", action="store_true", help="one gait cycle per walk, no plots (tests)")
+    ap.add_argument("--set", action="append", help="KEY=VALUE passed to every biped simulate")
+    ap.add_argument("--no-plots", action="store_true", help="do not call plot_gait.py")
+    args = ap.parse_args(argv)
+    names = [e["name"] for e in EXPERIMENTS]
+    chosen = EXPERIMENTS
+    if args.only:
+        want = [n.strip() for n in args.only.split(",") if n.strip()]
+        bad = [n for n in want if n not in names]
+        if bad or not want:
+            print(f"reproduce.py: --only: unknown experiment {', '.join(bad) or '(none)'}; expected some of "
+                  f"{', '.join(names)}", file=sys.stderr)
+            return 2
+        chosen = [e for e in EXPERIMENTS if e["name"] in want]
+    if not (os.path.isfile(args.biped) and os.access(args.biped, os.X_OK)):
+        print(f"reproduce.py: no biped binary at {args.biped} (build it: bash scripts/build.sh, or --biped PATH)",
+              file=sys.stderr)
+        return 1
+    os.makedirs(args.out, exist_ok=True)
+    args.out = os.path.abspath(args.out)
+    t0 = time.monotonic()
+    results = []
+    failed = False
+    for exp in chosen:
+        print(f"reproduce: {exp['name']} ...", file=sys.stderr, flush=True)
+        run, err = run_experiment(exp, args)
+        if run is None:
+            failed = True
+            print(f"reproduce: {exp['name']}: {err}", file=sys.stderr)
+        else:
+            print(f"reproduce: {exp['name']}: {run['status']} at t = {run['t_end']:.2f} s ({run['_wall_s']:.1f} s)",
+                  file=sys.stderr)
+        results.append((exp, run, err))
+    peaks = None
+    basic = next((r for e, r, _ in results if e["name"] == "basic_gait" and r is not None), None)
+    if basic is not None:
+        h5 = os.path.join(args.out, "basic_gait.h5")
+        t2 = second_step_end(h5)
+        peaks = (peak_torques(h5), peak_torques(h5, t2) if t2 else None, t2)
+    wall = time.monotonic() - t0
+    version = subprocess.run([args.biped, "--version"], capture_output=True, text=True).stdout.strip()
+    cpu = platform.processor()
+    if os.path.exists("/proc/cpuinfo"):
+        with open("/proc/cpuinfo") as f:
+            cpu = next((l.split(":", 1)[1].strip() for l in f if l.startswith("model name")), cpu)
+    meta = {"command": "bash scripts/reproduce.sh" + (" " + " ".join(argv) if argv else ""),
+            "when": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+            "machine": f"{cpu}, {os.cpu_count()} CPUs", "version": version, "quick": args.quick}
+    text = report(results, peaks, wall, meta)
+    path = os.path.join(args.out, "reproduction.md")
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+    print(f"reproduce: {path} ({wall:.0f} s)", file=sys.stderr)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,128 @@
+#!/usr/bin/python3
+"""scripts/reproduce.py: the report's statuses on synthetic runs (walked within 10 %, walked
+outside, fell with and without a measured cycle, the qualitative outcomes), and, when
+BIPED_BINARY names a built biped, one quick end-to-end run (--quick: one gait cycle) of the
+basic gait and the uphill r 0.2 upright walk into a temporary folder, whose reproduction.md
+must hold every quantity of those two experiments and the peak-torque table.
+
+Run: /usr/bin/python3 tests/scripts/test_reproduce.py   (ctest ScriptReproduce; exit 77 without h5py)
+"""
+import os
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+try:
+    import h5py  # noqa: F401
+    import numpy  # noqa: F401
+except ImportError:
+    print("test_reproduce.py: skipped: /usr/bin/python3 lacks numpy/h5py")
+    sys.exit(77)
+import reproduce as R  # noqa: E402
+
+EXP = next(e for e in R.EXPERIMENTS if e["name"] == "basic_gait")
+
+
+def walked(**kw):
+    run = {"status": "walked", "message": "", "t_end": 12.0, "cycles": 10, "cycles_measured": 9,
+           "steps_detail": [], "mean_speed": 1.28, "step_length": 0.75, "push_off_speed": 1.25,
+           "step_time": 0.42, "E_m": 1.79, "work_positive": 216.0, "work_negative": -164.0}
+    run.update(kw)
+    return run
+
+
+def step(side, t0, t1, s, v):
+    return {"swing": side, "t_toe_off": t0, "t_heel_contact": t1, "step_length": s, "push_off_speed": v}
+
+
+class Statuses(unittest.TestCase):
+    def rows(self, run):
+        return {r[1]: r for r in R.rows_of(EXP, run)}
+
+    def test_walked_within_ten_percent_is_reproduced(self):
+        rows = self.rows(walked(step_time=0.45))  # +7 %
+        self.assertEqual(rows["step time T"][3], "0.450 s")
+        self.assertEqual(rows["step time T"][4], "+7 %")
+        self.assertEqual(rows["step time T"][5], "reproduced (within 10 %)")
+        self.assertEqual(rows["cyclic gait"][5], "reproduced")
+        self.assertEqual(rows["positive work per cycle"][3], "216.0 J")
+
+    def test_walked_outside_ten_percent_differs(self):
+        rows = self.rows(walked(mean_speed=1.0))
+        self.assertEqual(rows["walking speed"][5], "differs (-22 %)")
+
+    def test_fell_uses_the_landed_steps_and_says_why(self):
+        run = {"status": "fell", "t_end": 1.71, "cycles": 0, "cycles_measured": 0,
+               "message": "trunk backward past 60.000000 deg at t = 1.710000 s", "mean_speed": 0, "E_m": 0,
+               "steps_detail": [step("left", 0.0, 0.48, 0.77, 1.30), step("right", 0.66, 1.10, 0.70, 1.20),
+                                step("left", 1.30, 0.0, 0.0, 1.00)],
+               "_speed_to_last_contact": (1.1, 1.10)}
+        rows = self.rows(run)
+        self.assertEqual(rows["step length S"][3], "0.735 m (mean of 2 landed steps)")
+        self.assertEqual(rows["push-off speed V_TO"][3], "1.100 m/s (mean of 2 push-offs)")
+        self.assertEqual(rows["E_m"][3], "—")  # no cycle measured: not the 0 the summary holds
+        self.assertEqual(rows["E_m"][4], "—")
+        for r in rows.values():
+            self.assertEqual(r[5], "not reached: fell at t = 1.71 s after 2 steps (trunk backward past 60 deg)")
+
+    def test_fell_after_a_measured_cycle_reports_it_as_such(self):
+        run = walked(status="fell", message="no heel contact reachable: details", cycles_measured=1,
+                     E_m=8.7, steps_detail=[step("left", 0.0, 0.48, 0.77, 1.30)])
+        self.assertEqual(self.rows(run)["E_m"][3], "8.70 J/(kg m) (1 cycle before the fall)")
+        self.assertIn("(no heel contact reachable)", self.rows(run)["E_m"][5])
+
+    def test_falls_backwards(self):
+        exp = next(e for e in R.EXPERIMENTS if e["name"] == "uphill_r02_upright")
+        back = {"status": "fell", "t_end": 0.8, "message": "trunk backward past 60 deg", "steps_detail": [],
+                "_falls_backwards": (True, -0.3, 61.0)}
+        self.assertTrue(R.rows_of(exp, back)[0][5].startswith("reproduced (fell at t = 0.80 s)"))
+        fwd = dict(back, _falls_backwards=(False, 0.2, -62.0), message="trunk forward past 60 deg")
+        self.assertTrue(R.rows_of(exp, fwd)[0][5].startswith("differs: fell, but not backwards"))
+        self.assertEqual(R.rows_of(exp, walked())[0][5], "differs: it walked")
+
+    def test_symmetric_times_asymmetric_lengths(self):
+        exp = next(e for e in R.EXPERIMENTS if e["name"] == "passive_ankle_T_V")
+        run = walked(steps_detail=[step("left", 0, 0.42, 0.80, 1.3), step("right", 0.6, 1.02, 0.70, 1.2),
+                                   step("left", 1.2, 1.63, 0.81, 1.2), step("right", 1.8, 2.21, 0.69, 1.2)])
+        rows = R.rows_of(exp, run)
+        self.assertEqual(rows[0][3], "T 0.415 / 0.425 s")
+        self.assertEqual(rows[0][5], "reproduced")
+        self.assertEqual(rows[1][3], "S 0.695 / 0.805 m")
+        self.assertEqual(rows[1][5], "reproduced")
+
+    def test_report_table_is_markdown(self):
+        meta = {"command": "bash scripts/reproduce.sh", "when": "now", "machine": "m", "version": "v", "quick": False}
+        run = walked(_wall_s=1.0, output="output/basic_gait.h5")
+        text = R.report([(EXP, run, None), (R.EXPERIMENTS[1], None, "no config configs/x.yaml")],
+                        ({"hip": (1, -1), "knee": (2, -2), "ankle": (3, -3)}, None, None), 12.0, meta)
+        self.assertIn("| experiment | quantity | paper | biped | difference | status |", text)
+        self.assertIn("wall time of the whole run 12 s", text)
+        self.assertIn("not run: no config configs/x.yaml", text)
+        self.assertIn("| hip | 92 / -118 | — | 1 / -1 |", text)
+        for line in text.splitlines():
+            if line.startswith("| 3."):
+                self.assertEqual(line.count(" | "), 5, line)
+
+
+@unittest.skipUnless(os.environ.get("BIPED_BINARY"), "BIPED_BINARY not set: no end-to-end run")
+class QuickRun(unittest.TestCase):
+    def test_two_experiments(self):
+        with tempfile.TemporaryDirectory() as d:
+            rc = R.main(["--biped", os.environ["BIPED_BINARY"], "--quick", "--only", "basic_gait,uphill_r02_upright",
+                         "--out", d])
+            self.assertEqual(rc, 0)
+            with open(os.path.join(d, "reproduction.md")) as f:
+                text = f.read()
+            self.assertIn("**Quick mode**", text)
+            for q in EXP["quantities"]:
+                self.assertIn(f"| 3.1 basic_gait | {q['label']} |", text)
+            self.assertIn("| 3.3.1 uphill_r02_upright | outcome | falls backwards |", text)
+            self.assertIn("## Peak active torques", text)
+            self.assertTrue(os.path.exists(os.path.join(d, "basic_gait.h5")))
+
+
+if __name__ == "__main__":
+    unittest.main()
