@@ -211,6 +211,8 @@ controller:
   step_response_delta: 10    # N m
   iterations: 1              # QPs per sample: 1 the paper's; n > 1 refines the plan against the
                              # nonlinear model (Gauss-Newton; control/successive_qdmc.hpp)
+  drop_limits_when_infeasible: false   # a QP the output limits make infeasible is solved again
+                             # without them (false: the paper's scheme, inputs held)
   replan_swing: false        # re-run App. B at every swing sample (the swing's end follows the body)
   clearance:                 # swing-foot clearance limit (not in Table C2)
     height: 0.01             # m: heel and ball at least this high ...

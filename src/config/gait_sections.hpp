@@ -179,6 +179,8 @@ void visit(V& v, gait::ControllerSpec& c) {
           "input step of the nonlinear step responses (N m)");
   v.field("iterations", c.iterations, Range::between(1, 20),
           "QPs per sample: 1 the paper's; n > 1 refines the plan against the nonlinear model (Gauss-Newton)");
+  v.field("drop_limits_when_infeasible", c.drop_limits_when_infeasible,
+          "a QP the output limits make infeasible is solved again without them (else the inputs are held)");
   v.field("replan_swing", c.replan_swing_every_sample,
           "re-run App. B at every swing sample from the current CoM state (the swing's end follows the body)");
   v.section_fn("clearance", "swing-foot clearance limit (not in Table C2; gait_spec.hpp)", [&](auto& v) {

@@ -2,6 +2,7 @@
 #include "control/successive_qdmc.hpp"
 
 #include <chrono>
+#include <limits>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -120,7 +121,7 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
         auto col = S_.col(k * nu + j);
         if (!plant_.advance(*scratch_, u_step_, dt_s)) {
           std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
-                        "SuccessiveQdmc::step: step response of input %d failed at sample %d of %d: %.100s",
+                        "SuccessiveQdmc::step: step response %d failed at sample %d of %d: %.80s",
                         j, k + 1, Pe, plant_.last_error().c_str());
           res.status = SampleStatus::AdvanceFailed;
           res.times.free_response_s = seconds(t2, Clock::now());
@@ -137,6 +138,19 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
 
   // 4. QP (Eqs. 15–21) and 5. the first move
   res.qdmc = solver_.solve(objectives, S_.leftCols(nu * Pe), y_free_.leftCols(Pe), u_prev, P);
+  const QdmcObjectives* obj = &objectives;
+  if (drop_limits_ && res.qdmc.status == QpStatus::Infeasible) {
+    if (!unlimited_) unlimited_ = std::make_unique<QdmcObjectives>(objectives);  // first use: allocates
+    else *unlimited_ = objectives;  // same sizes: no allocation
+    unlimited_->y_min.setConstant(-std::numeric_limits<double>::infinity());
+    unlimited_->y_max.setConstant(std::numeric_limits<double>::infinity());
+    obj = unlimited_.get();
+    const double t_qp = res.qdmc.qp_s, t_mat = res.qdmc.matrices_s;
+    res.qdmc = solver_.solve(*obj, S_.leftCols(nu * Pe), y_free_.leftCols(Pe), u_prev, P);
+    res.qdmc.qp_s += t_qp;
+    res.qdmc.matrices_s += t_mat;
+    res.limits_dropped = true;
+  }
   last_iterations_ = 1;
   iterated_fallback_ = false;
   if (iterations_ > 1) y_used_.leftCols(Pe) = y_free_.leftCols(Pe);
@@ -157,7 +171,7 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
     // y*_i = y_plan − A Δu_{i−1}, A Δu_{i−1} = (its prediction) − (its free response)
     y_used_.leftCols(Pe) = y_plan_.leftCols(Pe) - (solver_.predicted_outputs() - y_used_.leftCols(Pe));
     u_plan_ = solver_.u_next();  // the last solved first move, kept if this QP fails
-    const QdmcResult again = solver_.solve(objectives, S_.leftCols(nu * Pe), y_used_.leftCols(Pe), u_prev, P);
+    const QdmcResult again = solver_.solve(*obj, S_.leftCols(nu * Pe), y_used_.leftCols(Pe), u_prev, P);
     if (again.status != QpStatus::Solved) {
       iterated_fallback_ = true;
       break;

@@ -57,6 +57,7 @@ struct SampleResult {
   QdmcResult qdmc;                // QP report, horizon, sizes; qdmc.message on failure
   SampleTimes times;
   int free_response_samples = 0;  // samples of y* computed (< P_eff when advance failed)
+  bool limits_dropped = false;    // the QP was infeasible and was solved again without output limits
 };
 
 // How the step responses S_i are obtained (step 2).
@@ -89,6 +90,10 @@ class SuccessiveQdmc {
   // y*_i + A Δu equals the nonlinear run at the previous plan and its linearization (same A)
   // about it. A fixed point is a plan whose nonlinear outcome the QP's prediction matches.
   void set_iterations(int n) { iterations_ = n < 1 ? 1 : n; }
+  // A QP made infeasible by the output limits (Eq. 16; input bounds alone always admit a
+  // solution) is solved once more without them instead of holding the inputs
+  // (SampleResult::limits_dropped). Off: the paper's scheme, inputs held.
+  void set_drop_limits_when_infeasible(bool on) { drop_limits_ = on; }
   int last_iterations() const { return last_iterations_; }
 
   void set_step_response_method(StepResponseMethod m, double delta) {
@@ -127,6 +132,8 @@ class SuccessiveQdmc {
   Eigen::VectorXd u_next_;  // nu
   std::unique_ptr<ControlledPlant::State> scratch_;  // free-response state (cloned once)
   int iterations_ = 1, last_iterations_ = 0;
+  bool drop_limits_ = false;
+  std::unique_ptr<QdmcObjectives> unlimited_;  // the objectives without output limits (made once)
   bool iterated_fallback_ = false;   // a refinement QP failed: u_next_ is the previous plan's
   Eigen::MatrixXd y_plan_, y_used_;  // ny × P_max: the planned run, the free response of the last QP
   Eigen::VectorXd u_plan_;           // nu

@@ -99,13 +99,14 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   I.qdmc.set_step_response_method(
       p.nonlinear_step_responses ? control::StepResponseMethod::kNonlinear : control::StepResponseMethod::kLinearized,
       I.spec.step_response_delta_Nm);
+  I.qdmc.set_drop_limits_when_infeasible(I.spec.drop_limits_when_infeasible);
   const control::SampleResult sr = I.qdmc.step(state, u, I.obj, I.spec.sample_time_s, p.horizon);
   timing.linearize_s += sr.times.linearize_s;
   timing.step_response_s += sr.times.step_response_s;
   timing.free_response_s += sr.times.free_response_s;
   timing.matrices_s += sr.times.matrices_s;
   timing.qp_s += sr.times.qp_s;
-  rec.qp_status = static_cast<int>(sr.qdmc.status);
+  rec.qp_status = static_cast<int>(sr.limits_dropped ? control::QpStatus::Infeasible : sr.qdmc.status);
   rec.qp_iterations = sr.qdmc.qp.iterations;
   rec.sample_status = static_cast<int>(sr.status);
   if (std::getenv("BIPED_DEBUG")) {

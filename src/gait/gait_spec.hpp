@@ -145,6 +145,9 @@ struct ControllerSpec {
   // QPs per sample (SuccessiveQdmc::set_iterations): 1 is the paper's scheme; more refine the
   // plan against the nonlinear model (Gauss–Newton, each one more nonlinear run).
   int iterations = 1;
+  // A QP made infeasible by the output limits is solved again without them (its sample record
+  // keeps qp_status infeasible with sample_status ok) instead of holding the inputs.
+  bool drop_limits_when_infeasible = false;
   // Swing-foot clearance (not in Table C2: the paper found knee flexion sufficient, our
   // controller drags the toe without it): heel and ball ≥ clearance_m above the ground from
   // clearance_start_fraction to clearance_active_fraction of the planned swing (not at its

@@ -126,6 +126,42 @@ TEST(QdmcRefinement, GaussNewtonIterationsMakeThePlanMatchTheNonlinearRun) {
   EXPECT_LT(e8, 1e-3);
 }
 
+TEST(QdmcRefinement, AnInfeasibleQpIsSolvedAgainWithoutOutputLimitsWhenAsked) {
+  // spring-mass from rest, |u| <= 1: y >= 0.5 from the first sample is unreachable
+  MatrixXd A(2, 2), B(2, 1), C(1, 2);
+  A << 0, 1, -4, -1;
+  B << 0, 1;
+  C << 1, 0;
+  LinearPlant p1(A, B, C), p2(A, B, C), p3(A, B, C);
+  QdmcSettings set;
+  set.min_horizon = 3;
+  QdmcObjectives limited(1, 1, 10), free(1, 1, 10);
+  for (QdmcObjectives* o : {&limited, &free}) {
+    o->outputs[0] = {OutputKind::Continuous, 1.0, 0};
+    o->set_reference(0, 0.3);
+    o->u_min(0) = -1.0;
+    o->u_max(0) = 1.0;
+  }
+  limited.y_min.setConstant(0.5);
+  const VectorXd u = VectorXd::Constant(1, 0.25);
+  SuccessiveQdmc held(p1, 10, set), dropped(p2, 10, set), reference(p3, 10, set);
+  dropped.set_drop_limits_when_infeasible(true);
+  auto x1 = p1.make_state(VectorXd::Zero(2)), x2 = p2.make_state(VectorXd::Zero(2)), x3 = p3.make_state(VectorXd::Zero(2));
+  const auto r1 = held.step(*x1, u, limited, 0.05, 10);
+  EXPECT_EQ(r1.status, SampleStatus::QpNotSolved);
+  EXPECT_FALSE(r1.limits_dropped);
+  EXPECT_EQ(held.u_next()(0), 0.25);  // the paper's fallback: inputs held
+  const auto r2 = dropped.step(*x2, u, limited, 0.05, 10);
+  ASSERT_EQ(r2.status, SampleStatus::Ok);
+  EXPECT_TRUE(r2.limits_dropped);
+  ASSERT_EQ(reference.step(*x3, u, free, 0.05, 10).status, SampleStatus::Ok);
+  EXPECT_NEAR(dropped.u_next()(0), reference.u_next()(0), 1e-12);  // = the QP without limits
+  EXPECT_NE(dropped.u_next()(0), 0.25);
+  // a feasible QP is untouched by the option
+  const auto r3 = dropped.step(*x2, u, free, 0.05, 10);
+  EXPECT_FALSE(r3.limits_dropped);
+}
+
 TEST(QdmcRefinement, MinimumHorizonCanChangeBetweenSamples) {
   LinearPlant p = coupled_masses();
   QdmcSettings set;
