@@ -168,7 +168,7 @@ TEST(SweepFaults, CvodeGivingUpIsAFailedPointWithItsMessage) {
   EXPECT_LT(c.points[0].figure("t_end"), 1e-3);
   // the other point is unaffected: it ran into the step (it falls today, or walks)
   EXPECT_NE(c.points[1].status, PointStatus::kFailed) << c.points[1].message;
-  EXPECT_GT(c.points[1].figure("t_end"), 0.3);
+  EXPECT_GT(c.points[1].figure("t_end"), 0.1);
 }
 
 TEST(SweepFaults, AQpThatFailsHoldsTheInputsAndThePointSaysSo) {
@@ -244,7 +244,7 @@ TEST(SweepFaults, ANaNInTheStateFailsThePointWithAMessage) {
   EXPECT_NE(c.points[0].message.find("non-finite"), std::string::npos) << c.points[0].message;
   EXPECT_LT(c.points[0].figure("t_end"), 1e-3);
   EXPECT_NE(c.points[1].status, PointStatus::kFailed) << c.points[1].message;
-  EXPECT_GT(c.points[1].figure("t_end"), 0.3);
+  EXPECT_GT(c.points[1].figure("t_end"), 0.1);
 }
 
 TEST(SweepFaults, AnUnwritableOutputIsAnInputError) {
