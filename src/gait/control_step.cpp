@@ -11,7 +11,7 @@
 namespace biped::gait {
 
 namespace {
-constexpr int kMaxOutputs = 10;   // output slots: objectives + limits, padded (fixed QP shape)
+constexpr int kMaxOutputs = 14;   // output slots: objectives + limits, padded (fixed QP shape)
 constexpr int kMaxHorizon = 160;  // samples: a 1.6 s phase at 10 ms
 }  // namespace
 

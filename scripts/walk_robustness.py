@@ -1,0 +1,105 @@
+#!/usr/bin/python3
+"""How robust is a walking config? Walks it from a grid of walking starts and counts the steps.
+
+    /usr/bin/python3 scripts/walk_robustness.py CONFIG [--set key=value ...] [--label NAME]
+        [--speeds 1.15,1.2,1.25,1.3,1.35] [--angles 13,15,17] [--jobs 2] [--biped build/biped]
+
+Each start is `initial_state.walking.speed` x `initial_state.walking.stance_leg_angle` (the
+walking start's CoM speed and stance-leg angle, configs/defaults.yaml). For each walk it counts
+the *good steps*: the steps, from the first one on, that land (heel contact) with a step
+length within 10 % of the command, until the first that does not or the walk ends. A steady
+gait that is robust to its start gives `gait.cycles` x 2 good steps from every start; the
+paper reports convergence "within one step" from its initial conditions (Sect. 3.1).
+
+Prints one line per start and a summary (mean, min, max good steps, how many starts reached
+six, and how many walked all their cycles); --json prints the same as one JSON object.
+Exit status 2 for bad arguments, 1 if biped could not be run.
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+
+def good_steps(steps, commanded):
+    n = 0
+    for s in steps:
+        if s["t_heel_contact"] > 0 and abs(s["step_length"] - commanded) <= 0.1 * commanded:
+            n += 1
+        else:
+            break
+    return n
+
+
+def walk(biped, config, sets, speed, angle, workdir):
+    out = os.path.join(workdir, f"walk_{speed}_{angle}.h5")
+    cmd = [biped, "simulate", config, "--json", "-o", out]
+    for s in sets + [f"initial_state.walking.speed={speed}", f"initial_state.walking.stance_leg_angle={angle}"]:
+        cmd += ["--set", s]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode == 2:
+        sys.stderr.write(r.stderr)
+        sys.exit(2)
+    try:
+        d = json.loads(r.stdout)
+    except json.JSONDecodeError:
+        sys.stderr.write(f"biped gave no JSON for speed {speed}, angle {angle}: {r.stderr}\n")
+        sys.exit(1)
+    if os.path.exists(out):
+        os.remove(out)
+    return d
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("config")
+    ap.add_argument("--set", action="append", default=[], metavar="key=value")
+    ap.add_argument("--label", default="")
+    ap.add_argument("--speeds", default="1.15,1.2,1.25,1.3,1.35")
+    ap.add_argument("--angles", default="13,15,17")
+    ap.add_argument("--step-length", type=float, default=0.75, help="the commanded S (m)")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--biped", default=os.path.join(os.path.dirname(__file__), "..", "build", "biped"))
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args()
+    try:
+        speeds = [float(x) for x in a.speeds.split(",")]
+        angles = [float(x) for x in a.angles.split(",")]
+    except ValueError:
+        ap.error("--speeds and --angles take comma-separated numbers")
+    if not os.path.exists(a.biped):
+        ap.error(f"{a.biped} not found (build it first: bash scripts/build.sh)")
+    starts = [(v, g) for v in speeds for g in angles]
+    with tempfile.TemporaryDirectory() as tmp, concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
+        runs = list(ex.map(lambda s: walk(a.biped, a.config, a.set, s[0], s[1], tmp), starts))
+    rows = []
+    for (v, g), d in zip(starts, runs):
+        rows.append({
+            "speed": v, "stance_leg_angle": g, "status": d["status"], "t_end": d["t_end"],
+            "steps": d["steps"], "good_steps": good_steps(d["steps_detail"], a.step_length),
+            "push_off_speeds": [round(s["push_off_speed"], 3) for s in d["steps_detail"]],
+            "step_lengths": [round(s["step_length"], 3) for s in d["steps_detail"]],
+        })
+    goods = [r["good_steps"] for r in rows]
+    summary = {
+        "config": a.config, "label": a.label, "set": a.set, "starts": len(rows),
+        "mean_good_steps": sum(goods) / len(goods), "min_good_steps": min(goods), "max_good_steps": max(goods),
+        "starts_with_6_good_steps": sum(g >= 6 for g in goods),
+        "starts_walked": sum(r["status"] == "walked" for r in rows), "runs": rows,
+    }
+    if a.json:
+        print(json.dumps(summary, indent=1))
+        return
+    for r in rows:
+        print(f"  speed {r['speed']:.2f} angle {r['stance_leg_angle']:4.1f}: {r['good_steps']:2d} good of "
+              f"{r['steps']:2d} steps, {r['status']} at {r['t_end']:.2f} s; S {r['step_lengths']}")
+    print(f"{a.label or a.config}: good steps mean {summary['mean_good_steps']:.2f}, min {min(goods)}, "
+          f"max {max(goods)}; {summary['starts_with_6_good_steps']}/{len(rows)} starts with >= 6, "
+          f"{summary['starts_walked']} walked all cycles")
+
+
+if __name__ == "__main__":
+    main()

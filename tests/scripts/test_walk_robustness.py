@@ -1,0 +1,35 @@
+#!/usr/bin/python3
+"""Smoke test of scripts/walk_robustness.py: one start of the basic gait, JSON and the text form,
+and its good-step count against the walk's own step records."""
+import json
+import os
+import subprocess
+import sys
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.dirname(os.path.dirname(here))
+sys.path.insert(0, os.path.join(root, "scripts"))
+import walk_robustness  # noqa: E402
+
+biped = os.environ.get("BIPED_BINARY", os.path.join(root, "build", "biped"))
+script = os.path.join(root, "scripts", "walk_robustness.py")
+
+# the counting rule on synthetic steps: landed within 10 % of S, stopping at the first miss
+steps = [{"t_heel_contact": 0.5, "step_length": 0.76}, {"t_heel_contact": 1.1, "step_length": 0.70},
+         {"t_heel_contact": 1.7, "step_length": 0.60}, {"t_heel_contact": 2.3, "step_length": 0.75}]
+assert walk_robustness.good_steps(steps, 0.75) == 2, walk_robustness.good_steps(steps, 0.75)
+assert walk_robustness.good_steps([{"t_heel_contact": 0.0, "step_length": 0.0}], 0.75) == 0
+
+cfg = os.path.join(root, "configs", "basic_gait.yaml")
+r = subprocess.run([sys.executable, script, cfg, "--speeds", "1.25", "--angles", "15", "--jobs", "1", "--json",
+                    "--biped", biped, "--set", "gait.cycles=1"], capture_output=True, text=True)
+assert r.returncode == 0, r.stderr
+d = json.loads(r.stdout)
+assert d["starts"] == 1 and len(d["runs"]) == 1
+run = d["runs"][0]
+assert run["speed"] == 1.25 and run["stance_leg_angle"] == 15
+assert 0 <= run["good_steps"] <= run["steps"]
+assert run["good_steps"] >= 1, run  # the first step of the basic gait lands within 10 % (GaitWalk tests)
+r = subprocess.run([sys.executable, script, cfg, "--speeds", "x"], capture_output=True, text=True)
+assert r.returncode == 2, r.returncode
+print("ok")
