@@ -12,8 +12,15 @@
 controller:
   type: qdmc
   sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
-  move_suppression: {hip: 1, knee: 1, ankle: 1, push_off_ankle: 0.2}   # λ, Eq. 11b (not given by the paper)
+  # λ, Eq. 11b (not given by the paper). In double support the back leg's hip and knee get
+  # 0.3: the paper's Table 2 has the back hip and knee doing half of the push-off's positive
+  # work (17 + 17 of 71 J), which at λ = 1 never pays against the CoM-speed objective.
+  move_suppression: {hip: 1, knee: 1, ankle: 1, push_off_hip: 0.3, push_off_knee: 0.3, push_off_ankle: 0.2}
   torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
+  # App. B re-run from the current CoM state at every swing sample: the swing's end follows
+  # the body instead of a clock set at toe-off (the femur reference, from S, is unchanged)
+  replan_swing: true
+  push_off_min_horizon: 2    # samples: double support ends by the clock, its end point is held 2 ahead
 ground:                      # CHANGED
   slope: 0.1                 # r: ground y = r x (5.7° uphill)
 initial_state:
@@ -33,15 +40,17 @@ gait:
   double_support_time: 0.17  # s
   trunk_angle: 0             # deg
   cycles: 10
-  # Two objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
-  # defaults): the back knee flexed at the end of double support (human toe-off ≈ 40°),
-  # without which the swing starts with the toe on the ground; and the stance foot kept flat
-  # in the swing phase (as the paper's model does), without which the stance ankle becomes a
-  # lever for the swing objectives and the foot rocks on its heel. With both, the walk goes
-  # from two steps to five before it falls.
+  # Three objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
+  # defaults), each at the weight of Table C2's objectives of its phase: the back knee flexed
+  # at the end of double support (human toe-off ≈ 40°), without which the swing starts with
+  # the toe on the ground; the stance foot kept flat in the swing phase (as the paper's model
+  # does), without which the stance ankle becomes a lever for the swing objectives; and the
+  # swing ankle at App. B's posture (0°) at heel contact, without which the controller holds
+  # it dorsiflexed and the foot lands at 45° and slaps down.
   back_knee_flexion_at_toe_off: 35   # deg
-  back_knee_weight: 300              # γ per rad
-  stance_foot_flat_weight: 300       # γ per rad
+  back_knee_weight: 100              # γ per rad
+  stance_foot_flat_weight: 100       # γ per rad
+  swing_ankle_weight: 100            # γ per rad (reference: swing_ankle_at_contact, 0°)
   swing:                             # CHANGED (Sect. 3.3.1): Table C2's swing list with the swing
     objectives:                      # knee straight (4°) at heel contact replaced by the shank vertical
       - {output: swing_shank_angle, reference: 0, weight: 2000, type: end_point}
