@@ -36,6 +36,18 @@ double BipedPlant::output_value(const model::Model& m, const ResolvedOutput& o, 
       const model::VecQd qd = s.x.tail<kNq>();
       return model::com_velocity(m, q, qd).x();
     }
+    case Quantity::kComRadialVelocity: {
+      // r = CoM − ankle (the foot segment's origin); ṙ·r/|r|, the ankle's velocity as the
+      // directional derivative of its position along q̇ (central difference, exact to O(ε²))
+      const model::VecQd qd = s.x.tail<kNq>();
+      const Eigen::Vector2d r = model::com_position(m, q) - model::kinematics<double>(m.body, q).origin[o.index];
+      const double eps = 1e-6;
+      const Eigen::Vector2d a_p = model::kinematics<double>(m.body, model::VecQd(q + eps * qd)).origin[o.index];
+      const Eigen::Vector2d a_m = model::kinematics<double>(m.body, model::VecQd(q - eps * qd)).origin[o.index];
+      const Eigen::Vector2d v = model::com_velocity(m, q, qd) - (a_p - a_m) / (2.0 * eps);
+      const double n = r.norm();
+      return n > 0.0 ? v.dot(r) / n : 0.0;
+    }
     case Quantity::kPointHeight: {
       const Eigen::Vector2d p = model::contact_point_position(m, q, o.index);
       return p.x() * m.ground.nx() + p.y() * m.ground.ny();

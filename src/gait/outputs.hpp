@@ -26,7 +26,10 @@
 
 namespace biped::gait {
 
-enum class Quantity { kJointFlexion, kSegmentAngle, kComVelocityX, kNormalForce, kPointHeight };
+// kComRadialVelocity: d/dt |CoM − ankle| of a leg's ankle (the App. B pendulum's rod
+// lengthening; 0 = the CoM moves on the pendulum's arc, > 0 = the body leaves it, as in a
+// flight phase), m/s.
+enum class Quantity { kJointFlexion, kSegmentAngle, kComVelocityX, kNormalForce, kPointHeight, kComRadialVelocity };
 enum class LegRole { kNone, kSwing, kStance, kFront, kBack, kRight, kLeft };
 
 // An output as named in the config, before the phase assigns legs to roles.
