@@ -34,6 +34,18 @@ TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   EXPECT_LT(s.planned_step_time_s, 0.6);
 }
 
+// Double support and the second swing: the first push-off's V_TO within 10 % of the commanded
+// 1.25 m/s (measured 1.197) and the second step within 10 % of S (measured 0.756 m; over
+// the 15 starts of scripts/walk_robustness.py 13 land two steps within 10 %).
+TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
+  const gait::WalkResult r = first_steps(1.5);
+  ASSERT_GE(r.steps.size(), 2u) << r.status << ": " << r.message;
+  const gait::StepRecord& s = r.steps[1];
+  ASSERT_GT(s.t_heel_contact_s, 0.0) << "no second heel contact: " << r.status << ": " << r.message;
+  EXPECT_NEAR(s.push_off_speed_m_per_s, 1.25, 0.125);
+  EXPECT_NEAR(s.step_length_m, 0.75, 0.075);
+}
+
 // A run always ends with a status (walked, fell, failed) and, unless it walked, a message;
 // the trajectory and the controller's samples are recorded up to the end.
 TEST(GaitWalk, EveryRunEndsWithAStatus) {
