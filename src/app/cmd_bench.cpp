@@ -198,12 +198,7 @@ std::string to_table(const Report& r) {
 
 int run_bench(const BenchArgs& a) {
   config::RunConfig c;
-  try {
-    c = config::load_run_config(a.config, a.overrides);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kExitBadInput;
-  }
+  if (!load_config(a.config, a.overrides, c)) return kExitBadInput;
   if (c.controller.type != config::ControllerType::kQdmc) {
     std::fprintf(stderr, "%s: controller.type: biped bench times the walking controller; expected qdmc\n",
                  a.config.c_str());

@@ -146,12 +146,7 @@ std::string to_table(const config::RunConfig& c) {
 
 int run_model(const ModelArgs& a) {
   config::RunConfig c;
-  try {
-    c = config::load_run_config(a.config, a.overrides);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kExitBadInput;
-  }
+  if (!load_config(a.config, a.overrides, c)) return kExitBadInput;
   const std::string out = a.json ? to_json(c) : to_table(c);
   std::fputs(out.c_str(), stdout);
   return kExitOk;

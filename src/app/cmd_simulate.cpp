@@ -281,12 +281,7 @@ std::string to_table(const Summary& s) {
 int run_simulate(const SimulateArgs& a) {
   // 1. the config
   config::RunConfig c;
-  try {
-    c = config::load_run_config(a.config, a.overrides);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kExitBadInput;
-  }
+  if (!load_config(a.config, a.overrides, c)) return kExitBadInput;
   const double samples = c.simulation.duration_s * c.simulation.record_rate_Hz;
   if (samples > kMaxSamples) {
     std::fprintf(stderr,

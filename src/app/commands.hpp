@@ -5,11 +5,19 @@
 #include <string>
 #include <vector>
 
+namespace biped::config {
+struct RunConfig;
+}
+
 namespace biped::app {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitRunFailed = 1;
 inline constexpr int kExitBadInput = 2;
+
+// Loads CONFIG with its --set overrides into `out`; on a config error prints it (file:line:col,
+// key, value, expected) to stderr and returns false: the caller exits with kExitBadInput.
+bool load_config(const std::string& path, const std::vector<std::string>& overrides, config::RunConfig& out);
 
 struct ModelArgs {
   std::string config;  // empty: the defaults

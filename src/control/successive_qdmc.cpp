@@ -74,70 +74,73 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   }
   u_next_ = u_prev;  // until a solved QP says otherwise
 
-  // 1. linearize at the current state and inputs
-  plant_.linearize(state, u_prev, A_c_, B_c_, C_);
+  // 1.–2. linearize at the current state and inputs, zero-order hold and unit step responses
+  // S_i = C W_i, i = 1..P_eff (kNonlinear: S comes from the runs of step 2' instead)
+  const bool linearized = method_ == StepResponseMethod::kLinearized;
+  if (linearized) plant_.linearize(state, u_prev, A_c_, B_c_, C_);
   const auto t1 = Clock::now();
   res.times.linearize_s = seconds(t0, t1);
-
-  // 2. zero-order hold and unit step responses S_i = C W_i, i = 1..P_eff
-  if (!zoh_.discretize(A_c_, B_c_, dt_s, Phi_, Gamma_) || !C_.allFinite()) {
-    std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
-                  "SuccessiveQdmc::step: discretization failed (NaN or Inf in A_c, B_c or C; "
-                  "dt = %g s)",
-                  dt_s);
-    res.status = SampleStatus::DiscretizeFailed;
-    res.times.total_s = seconds(t0, Clock::now());
-    return res;
+  if (linearized) {
+    if (!zoh_.discretize(A_c_, B_c_, dt_s, Phi_, Gamma_) || !C_.allFinite()) {
+      std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
+                    "SuccessiveQdmc::step: discretization failed (NaN or Inf in A_c, B_c or C; "
+                    "dt = %g s)",
+                    dt_s);
+      res.status = SampleStatus::DiscretizeFailed;
+      res.times.total_s = seconds(t0, Clock::now());
+      return res;
+    }
+    step_responses(Phi_, Gamma_, C_, Pe, S_.leftCols(nu * Pe), W_, W_next_);
   }
-  step_responses(Phi_, Gamma_, C_, Pe, S_.leftCols(nu * Pe), W_, W_next_);
   const auto t2 = Clock::now();
   res.times.step_response_s = seconds(t1, t2);
 
   // 3. free response y*: the nonlinear plant on a copy of the state, inputs held at u(k−1)
-  if (!scratch_) scratch_ = plant_.clone_state(state);
-  else plant_.copy_state(state, *scratch_);
-  for (int k = 0; k < Pe; ++k) {
-    if (!plant_.advance(*scratch_, u_prev, dt_s)) {
-      std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
-                    "SuccessiveQdmc::step: free response failed at sample %d of %d: %.100s",
-                    k + 1, Pe, plant_.last_error().c_str());
-      res.status = SampleStatus::AdvanceFailed;
-      res.free_response_samples = k;
-      res.times.free_response_s = seconds(t2, Clock::now());
-      res.times.total_s = seconds(t0, Clock::now());
-      return res;
-    }
-    plant_.outputs(*scratch_, y_free_.col(k));
+  const int done = run_open_loop(state, Pe, dt_s, y_free_, [&](int) { return u_prev; });
+  if (done < Pe) {
+    std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
+                  "SuccessiveQdmc::step: free response failed at sample %d of %d: %.100s", done + 1, Pe,
+                  plant_.last_error().c_str());
+    res.status = SampleStatus::AdvanceFailed;
+    res.free_response_samples = done;
+    res.times.free_response_s = seconds(t2, Clock::now());
+    res.times.total_s = seconds(t0, Clock::now());
+    return res;
   }
   res.free_response_samples = Pe;
 
-  // 2'. nonlinear step responses (StepResponseMethod::kNonlinear): one run per input
-  if (method_ == StepResponseMethod::kNonlinear) {
+  // 2'. nonlinear step responses (StepResponseMethod::kNonlinear): one run per input,
+  // S_i,j = (y(k+i; u(k−1) + δ e_j) − y*(k+i)) / δ
+  if (!linearized) {
     for (int j = 0; j < nu; ++j) {
       u_step_ = u_prev;
       u_step_[j] += delta_;
-      plant_.copy_state(state, *scratch_);
-      for (int k = 0; k < Pe; ++k) {
-        auto col = S_.col(k * nu + j);
-        if (!plant_.advance(*scratch_, u_step_, dt_s)) {
-          std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
-                        "SuccessiveQdmc::step: step response %d failed at sample %d of %d: %.80s",
-                        j, k + 1, Pe, plant_.last_error().c_str());
-          res.status = SampleStatus::AdvanceFailed;
-          res.times.free_response_s = seconds(t2, Clock::now());
-          res.times.total_s = seconds(t0, Clock::now());
-          return res;
-        }
-        plant_.outputs(*scratch_, col);
-        col = (col - y_free_.col(k)) / delta_;
+      const int ok = run_open_loop(state, Pe, dt_s, y_plan_, [&](int) { return Eigen::Ref<const Eigen::VectorXd>(u_step_); });
+      if (ok < Pe) {
+        std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
+                      "SuccessiveQdmc::step: step response %d failed at sample %d of %d: %.80s", j, ok + 1, Pe,
+                      plant_.last_error().c_str());
+        res.status = SampleStatus::AdvanceFailed;
+        res.times.free_response_s = seconds(t2, Clock::now());
+        res.times.total_s = seconds(t0, Clock::now());
+        return res;
       }
+      for (int k = 0; k < Pe; ++k) S_.col(k * nu + j) = (y_plan_.col(k) - y_free_.col(k)) / delta_;
     }
   }
   const auto t3 = Clock::now();
   res.times.free_response_s = seconds(t2, t3);
 
-  // 4. QP (Eqs. 15–21) and 5. the first move
-  res.qdmc = solver_.solve(objectives, S_.leftCols(nu * Pe), y_free_.leftCols(Pe), u_prev, P);
+  // 4. QP (Eqs. 15–21) and 5. the first move. Later solves of this sample (without limits,
+  // refinements) add their matrix and QP times to the first's.
+  auto solve = [&](const QdmcObjectives& o, const Eigen::MatrixXd& y) {
+    const double t_qp = res.qdmc.qp_s, t_mat = res.qdmc.matrices_s;
+    QdmcResult r = solver_.solve(o, S_.leftCols(nu * Pe), y.leftCols(Pe), u_prev, P);
+    r.qp_s += t_qp;
+    r.matrices_s += t_mat;
+    return r;
+  };
+  res.qdmc = solve(objectives, y_free_);
   const QdmcObjectives* obj = &objectives;
   if (drop_limits_ && res.qdmc.status == QpStatus::Infeasible) {
     if (!unlimited_) unlimited_ = std::make_unique<QdmcObjectives>(objectives);  // first use: allocates
@@ -145,41 +148,29 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
     unlimited_->y_min.setConstant(-std::numeric_limits<double>::infinity());
     unlimited_->y_max.setConstant(std::numeric_limits<double>::infinity());
     obj = unlimited_.get();
-    const double t_qp = res.qdmc.qp_s, t_mat = res.qdmc.matrices_s;
-    res.qdmc = solver_.solve(*obj, S_.leftCols(nu * Pe), y_free_.leftCols(Pe), u_prev, P);
-    res.qdmc.qp_s += t_qp;
-    res.qdmc.matrices_s += t_mat;
+    res.qdmc = solve(*obj, y_free_);
     res.limits_dropped = true;
   }
   last_iterations_ = 1;
-  iterated_fallback_ = false;
+  if (res.qdmc.status == QpStatus::Solved) u_next_ = solver_.u_next();
   if (iterations_ > 1) y_used_.leftCols(Pe) = y_free_.leftCols(Pe);
   for (int it = 1; it < iterations_ && res.qdmc.status == QpStatus::Solved; ++it) {
     // the nonlinear run of the planned inputs u(k+m) = u(k−1) + Σ_{b: j_b ≤ m} Δu_b
     const auto mv = solver_.moves();
     const int nb = static_cast<int>(mv.size()) / nu;
-    plant_.copy_state(state, *scratch_);
-    bool ok = true;
-    for (int m = 0; m < Pe && ok; ++m) {
+    auto planned = [&](int m) {
       u_plan_ = u_prev;
       for (int b = 0; b < nb && solver_.block_start(b) <= m; ++b)
         for (int s = 0; s < nu; ++s) u_plan_[s] += mv[s * nb + b];
-      ok = plant_.advance(*scratch_, u_plan_, dt_s);
-      if (ok) plant_.outputs(*scratch_, y_plan_.col(m));
-    }
-    if (!ok) break;  // keep the last solved plan
+      return Eigen::Ref<const Eigen::VectorXd>(u_plan_);
+    };
+    if (run_open_loop(state, Pe, dt_s, y_plan_, planned) < Pe) break;  // keep the last solved plan
     // y*_i = y_plan − A Δu_{i−1}, A Δu_{i−1} = (its prediction) − (its free response)
     y_used_.leftCols(Pe) = y_plan_.leftCols(Pe) - (solver_.predicted_outputs() - y_used_.leftCols(Pe));
-    u_plan_ = solver_.u_next();  // the last solved first move, kept if this QP fails
-    const QdmcResult again = solver_.solve(*obj, S_.leftCols(nu * Pe), y_used_.leftCols(Pe), u_prev, P);
-    if (again.status != QpStatus::Solved) {
-      iterated_fallback_ = true;
-      break;
-    }
-    const double t_qp = res.qdmc.qp_s + again.qp_s, t_mat = res.qdmc.matrices_s + again.matrices_s;
+    const QdmcResult again = solve(*obj, y_used_);
+    if (again.status != QpStatus::Solved) break;  // u_next_ keeps the last solved plan's move
     res.qdmc = again;
-    res.qdmc.qp_s = t_qp;
-    res.qdmc.matrices_s = t_mat;
+    u_next_ = solver_.u_next();
     last_iterations_ = it + 1;
   }
   res.times.matrices_s = res.qdmc.matrices_s;
@@ -187,8 +178,6 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   P_eff_ = Pe;
   if (res.qdmc.status == QpStatus::Solved) {
     res.status = SampleStatus::Ok;
-    if (iterated_fallback_) u_next_ = u_plan_;
-    else u_next_ = solver_.u_next();
   } else {
     res.status = res.qdmc.status == QpStatus::InvalidInput && res.qdmc.num_variables == 0
                      ? SampleStatus::InvalidInput

@@ -121,6 +121,20 @@ class SuccessiveQdmc {
   bool set_min_horizon(int p) { return solver_.set_min_horizon(p); }
 
  private:
+  // Advances the nonlinear plant from `state` (on the scratch copy) for P samples with the
+  // inputs input_at(m), m = 0..P−1, writing the outputs after each sample into Y's columns.
+  // Returns the samples done: P, or the sample whose advance failed (plant.last_error()).
+  template <class Inputs>
+  int run_open_loop(const ControlledPlant::State& state, int P, double dt_s, Eigen::MatrixXd& Y, Inputs&& input_at) {
+    if (!scratch_) scratch_ = plant_.clone_state(state);  // the warm-up: allocates once
+    else plant_.copy_state(state, *scratch_);
+    for (int m = 0; m < P; ++m) {
+      if (!plant_.advance(*scratch_, input_at(m), dt_s)) return m;
+      plant_.outputs(*scratch_, Y.col(m));
+    }
+    return P;
+  }
+
   ControlledPlant& plant_;
   int P_max_;
   QdmcSolver solver_;
@@ -134,8 +148,7 @@ class SuccessiveQdmc {
   int iterations_ = 1, last_iterations_ = 0;
   bool drop_limits_ = false;
   std::unique_ptr<QdmcObjectives> unlimited_;  // the objectives without output limits (made once)
-  bool iterated_fallback_ = false;   // a refinement QP failed: u_next_ is the previous plan's
-  Eigen::MatrixXd y_plan_, y_used_;  // ny × P_max: the planned run, the free response of the last QP
+  Eigen::MatrixXd y_plan_, y_used_;  // ny × P_max: a nonlinear run (stepped input, planned inputs); the last QP's free response
   Eigen::VectorXd u_plan_;           // nu
   StepResponseMethod method_ = StepResponseMethod::kLinearized;
   double delta_ = 10.0;       // step size of kNonlinear (input units)

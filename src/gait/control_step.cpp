@@ -37,6 +37,8 @@ struct ControlStep::Impl {
         padded(kMaxOutputs),
         qdmc((p.set_outputs(std::vector<ResolvedOutput>(kMaxOutputs), {}), p), kMaxHorizon, settings_of(s)),
         obj(p.num_inputs(), kMaxOutputs, kMaxHorizon) {
+    qdmc.set_iterations(s.iterations);
+    qdmc.set_drop_limits_when_infeasible(s.drop_limits_when_infeasible);
     const auto& act = p.actuated_joints();
     for (std::size_t i = 0; i < act.size(); ++i) {
       const int type = act[i] % 3;
@@ -95,11 +97,7 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   I.plant.set_outputs(I.padded, p.stance);
   I.plant.set_linearize_as_air(p.linearize_as_air);
   I.qdmc.set_min_horizon(p.min_horizon);
-  I.qdmc.set_iterations(I.spec.iterations);
-  I.qdmc.set_step_response_method(
-      p.nonlinear_step_responses ? control::StepResponseMethod::kNonlinear : control::StepResponseMethod::kLinearized,
-      I.spec.step_response_delta_Nm);
-  I.qdmc.set_drop_limits_when_infeasible(I.spec.drop_limits_when_infeasible);
+  I.qdmc.set_step_response_method(p.step_response, I.spec.step_response_delta_Nm);
   const control::SampleResult sr = I.qdmc.step(state, u, I.obj, I.spec.sample_time_s, p.horizon);
   timing.linearize_s += sr.times.linearize_s;
   timing.step_response_s += sr.times.step_response_s;

@@ -33,7 +33,7 @@ struct SampleProblem {
   std::array<bool, model::kNumContacts> linearize_as_air{};  // see BipedPlant::set_linearize_as_air
   std::array<double, model::kNumJoints> move_suppression{};  // λ of each joint this sample (Eq. 11b)
   int min_horizon = 3;  // P_min of this sample (QdmcSettings::min_horizon)
-  bool nonlinear_step_responses = false;  // this sample's S_i from nonlinear runs (StepResponseMethod)
+  control::StepResponseMethod step_response = control::StepResponseMethod::kLinearized;  // this sample's S_i
   std::vector<ResolvedOutput> outputs;
   std::vector<SampleObjective> objectives;  // one per output
 };

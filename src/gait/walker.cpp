@@ -81,6 +81,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   st.s = plant::make_state(m, q0, qd0);
 
   const double dt = ctrl.sample_time_s;
+  auto samples_of = [dt](double t_s) { return std::max(1, static_cast<int>(std::lround(t_s / dt))); };  // ≥ 1
   const double dt_rec = 1.0 / settings.record_rate_hz;
   res.trajectory.reserve(static_cast<std::size_t>(settings.record_rate_hz * 12.0));
 
@@ -136,7 +137,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
                     " s: " + r.message;
       return false;
     }
-    planned_samples = std::max(1, static_cast<int>(std::lround(r.step_time_s / dt)));
+    planned_samples = samples_of(r.step_time_s);
     swing_thigh_ref_deg = r.swing_thigh_rad;
     step.planned_step_time_s = r.step_time_s;
     step.planned_step_length_m = r.step_length_m;
@@ -150,7 +151,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     phase = Phase::kDoubleSupport;
     phase_start = st.s.t_s;
     samples_in_phase = 0;
-    planned_samples = std::max(1, static_cast<int>(std::lround(gait.double_support_time_s / dt)));
+    planned_samples = samples_of(gait.double_support_time_s);
     const LegDescriptors& d = gait.leg[swing];  // the back leg pushes off
     if (d.push_off_speed_m_per_s) {
       speed_ref = *d.push_off_speed_m_per_s;
@@ -281,18 +282,15 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       const SwingStart ss = swing_start_from_state(m, st.s.x.head<kNq>(), st.s.x.tail<kNq>(), stance);
       const Reconstruction r =
           reconstruct_step_time(m, ss, contact_posture(), *gait.leg[swing].step_length_m, ss.com_vx_m_per_s);
-      if (r.ok) planned_samples = samples_in_phase + std::max(1, static_cast<int>(std::lround(r.step_time_s / dt)));
+      if (r.ok) planned_samples = samples_in_phase + samples_of(r.step_time_s);
     }
     build_problem(prob);
     prob.stance = stance_flags();
     prob.linearize_as_air = {};
-    for (int j = 0; j < model::kNumJoints; ++j) {
-      prob.move_suppression[j] = ctrl.move_suppression[j % 3];
-      if (phase != Phase::kSwing) prob.move_suppression[j] = ctrl.push_off_move_suppression[j % 3];
-    }
+    const auto& lambda = (phase == Phase::kSwing) ? ctrl.move_suppression : ctrl.push_off_move_suppression;
+    for (int j = 0; j < model::kNumJoints; ++j) prob.move_suppression[j] = lambda[j % 3];
     if (phase != Phase::kSwing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
-    prob.nonlinear_step_responses =
-        (phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response) == control::StepResponseMethod::kNonlinear;
+    prob.step_response = phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response;
     SampleRecord rec;
     rec.t_s = st.s.t_s;
     rec.phase = phase;

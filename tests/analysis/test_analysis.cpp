@@ -20,6 +20,7 @@
 #include "store/hdf5.hpp"
 #include "store/sweep_file.hpp"
 #include "sweep/sweep_spec.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace {
 
@@ -184,19 +185,7 @@ TEST(AnalysisSynthetic, NothingWalked) {
 
 // ---- files, the command and the figures ----
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() / ("biped_analysis_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+using biped::testing::TempDir;
 
 // A sweep file holding the synthetic grid (as `biped sweep` would write it).
 void write_synthetic_file(const std::string& path, bool nothing_walked) {

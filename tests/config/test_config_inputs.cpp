@@ -15,24 +15,13 @@
 #include "config/error.hpp"
 #include "config/run_config.hpp"
 #include "config/yaml_reader.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() / ("biped_config_inputs_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+using biped::testing::TempDir;
 
 struct CliRun {
   int code = -1;

@@ -23,34 +23,11 @@ using biped::control::SampleResult;
 using biped::control::SampleStatus;
 using biped::control::SuccessiveQdmc;
 using biped::control::testing::DoublePendulumPlant;
+using biped::control::testing::coupled_masses;
 using biped::control::testing::LinearPlant;
+using biped::control::testing::spring_mass;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-// mass–spring–damper: m = 1 kg, k = 4 N/m, c = 1 N s/m; y = position (m), u = force (N)
-LinearPlant spring_mass() {
-  MatrixXd A(2, 2), B(2, 1), C(1, 2);
-  A << 0, 1, -4, -1;
-  B << 0, 1;
-  C << 1, 0;
-  return LinearPlant(A, B, C);
-}
-
-// two coupled masses, two forces (u₁ also pushes mass 2), y = both positions
-LinearPlant coupled_masses() {
-  MatrixXd A = MatrixXd::Zero(4, 4), B = MatrixXd::Zero(4, 2), C = MatrixXd::Zero(2, 4);
-  A(0, 2) = A(1, 3) = 1;
-  A(2, 0) = -2;
-  A(2, 1) = 1;
-  A(3, 0) = 1;
-  A(3, 1) = -2;
-  A(2, 2) = A(3, 3) = -0.5;
-  B(2, 0) = 1;
-  B(3, 1) = 1;
-  B(3, 0) = 0.5;
-  C(0, 0) = C(1, 1) = 1;
-  return LinearPlant(A, B, C);
-}
 
 // double integrator (A_c singular): y = position (m), u = force on 1 kg (N)
 LinearPlant double_integrator() {

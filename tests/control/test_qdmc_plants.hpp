@@ -182,4 +182,29 @@ class DoublePendulumPlant : public ControlledPlant {
   std::string error_ = "DoublePendulumPlant: non-finite state";
 };
 
+// mass–spring–damper: m = 1 kg, k = 4 N/m, c = 1 N s/m; y = position (m), u = force (N)
+inline LinearPlant spring_mass() {
+  Eigen::MatrixXd A(2, 2), B(2, 1), C(1, 2);
+  A << 0, 1, -4, -1;
+  B << 0, 1;
+  C << 1, 0;
+  return LinearPlant(A, B, C);
+}
+
+// two coupled masses, two forces (u₁ also pushes mass 2), y = both positions
+inline LinearPlant coupled_masses() {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4, 4), B = Eigen::MatrixXd::Zero(4, 2), C = Eigen::MatrixXd::Zero(2, 4);
+  A(0, 2) = A(1, 3) = 1;
+  A(2, 0) = -2;
+  A(2, 1) = 1;
+  A(3, 0) = 1;
+  A(3, 1) = -2;
+  A(2, 2) = A(3, 3) = -0.5;
+  B(2, 0) = 1;
+  B(3, 1) = 1;
+  B(3, 0) = 0.5;
+  C(0, 0) = C(1, 1) = 1;
+  return LinearPlant(A, B, C);
+}
+
 }  // namespace biped::control::testing

@@ -17,24 +17,11 @@ using biped::control::SampleStatus;
 using biped::control::StepResponseMethod;
 using biped::control::SuccessiveQdmc;
 using biped::control::testing::DoublePendulumPlant;
+using biped::control::testing::coupled_masses;
 using biped::control::testing::LinearPlant;
+using biped::control::testing::spring_mass;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-LinearPlant coupled_masses() {
-  MatrixXd A = MatrixXd::Zero(4, 4), B = MatrixXd::Zero(4, 2), C = MatrixXd::Zero(2, 4);
-  A(0, 2) = A(1, 3) = 1;
-  A(2, 0) = -2;
-  A(2, 1) = 1;
-  A(3, 0) = 1;
-  A(3, 1) = -2;
-  A(2, 2) = A(3, 3) = -0.5;
-  B(2, 0) = 1;
-  B(3, 1) = 1;
-  B(3, 0) = 0.5;
-  C(0, 0) = C(1, 1) = 1;
-  return LinearPlant(A, B, C);
-}
 
 QdmcObjectives masses_objectives(int P) {
   QdmcObjectives o(2, 2, P);
@@ -128,11 +115,7 @@ TEST(QdmcRefinement, GaussNewtonIterationsMakeThePlanMatchTheNonlinearRun) {
 
 TEST(QdmcRefinement, AnInfeasibleQpIsSolvedAgainWithoutOutputLimitsWhenAsked) {
   // spring-mass from rest, |u| <= 1: y >= 0.5 from the first sample is unreachable
-  MatrixXd A(2, 2), B(2, 1), C(1, 2);
-  A << 0, 1, -4, -1;
-  B << 0, 1;
-  C << 1, 0;
-  LinearPlant p1(A, B, C), p2(A, B, C), p3(A, B, C);
+  LinearPlant p1 = spring_mass(), p2 = spring_mass(), p3 = spring_mass();
   QdmcSettings set;
   set.min_horizon = 3;
   QdmcObjectives limited(1, 1, 10), free(1, 1, 10);

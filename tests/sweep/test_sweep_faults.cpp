@@ -35,6 +35,7 @@
 #include "sweep/journal.hpp"
 #include "sweep/runner.hpp"
 #include "sweep/sweep_spec.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace {
 
@@ -48,20 +49,7 @@ using biped::sweep::SweepSpec;
 
 const std::string kBase = std::string(BIPED_SOURCE_DIR) + "/tests/data/sweep/base.yaml";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() / ("biped_sweep_faults_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::permissions(path, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+using biped::testing::TempDir;
 
 RunOptions quiet(const std::string& out, int threads) {
   RunOptions o;

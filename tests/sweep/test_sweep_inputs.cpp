@@ -18,6 +18,7 @@
 
 #include "config/error.hpp"
 #include "sweep/sweep_spec.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace {
 
@@ -26,19 +27,7 @@ using biped::config::ConfigError;
 
 const std::string kBase = std::string(BIPED_SOURCE_DIR) + "/tests/data/sweep/base.yaml";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() / ("biped_sweep_inputs_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+using biped::testing::TempDir;
 
 // The ConfigError's text of loading `text` (as DIR/sweep.yaml), or "" when it loads.
 std::string error_of(const std::string& text, const TempDir& d) {

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "sweep/journal.hpp"
+#include "../common/temp_dir.hpp"
 
 namespace {
 
@@ -26,16 +27,7 @@ using biped::sweep::JournalError;
 using biped::sweep::JournalHeader;
 using biped::sweep::read_journal;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() / ("biped_journal_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+using biped::testing::TempDir;
 
 JournalHeader header() {
   JournalHeader h;

@@ -30,6 +30,7 @@
 #include "sweep/journal.hpp"
 #include "sweep/runner.hpp"
 #include "sweep/sweep_spec.hpp"
+#include "../common/temp_dir.hpp"
 
 extern char** environ;
 
@@ -55,19 +56,7 @@ std::string sweep_text(bool trajectories) {
          "store_trajectories: " + std::string(trajectories ? "true" : "false") + "\n";
 }
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static int n = 0;
-    path = fs::temp_directory_path() / ("biped_sweep_run_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+using biped::testing::TempDir;
 
 RunOptions quiet(const std::string& out, int threads) {
   RunOptions o;
