@@ -36,7 +36,7 @@ TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
 
 // Double support and the second swing: the first push-off's V_TO within 10 % of the commanded
 // 1.25 m/s (measured 1.197) and the second step within 10 % of S (measured 0.756 m; over
-// the 15 starts of scripts/walk_robustness.py 13 land two steps within 10 %).
+// the 15 starts of scripts/walk_robustness.py 12 land two steps within 10 %).
 TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(1.5);
   ASSERT_GE(r.steps.size(), 2u) << r.status << ": " << r.message;
