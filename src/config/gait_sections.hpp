@@ -33,8 +33,10 @@ inline Unit output_unit(const gait::OutputSpec& o) {
   switch (o.quantity) {
     case gait::Quantity::kJointFlexion:
     case gait::Quantity::kSegmentAngle: return Unit::kDeg;
+    case gait::Quantity::kSegmentRate: return Unit::kDegPerS;
     case gait::Quantity::kComVelocityX:
-    case gait::Quantity::kComRadialVelocity: return Unit::kMPerS;
+    case gait::Quantity::kComRadialVelocity:
+    case gait::Quantity::kPointVelocityX: return Unit::kMPerS;
     case gait::Quantity::kNormalForce: return Unit::kN;
     case gait::Quantity::kPointHeight: return Unit::kM;
   }

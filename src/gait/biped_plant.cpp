@@ -32,6 +32,13 @@ double BipedPlant::output_value(const model::Model& m, const ResolvedOutput& o, 
   switch (o.quantity) {
     case Quantity::kJointFlexion: return o.sign * o.scale * model::joint_angle(q, o.index);
     case Quantity::kSegmentAngle: return o.sign * o.scale * q[model::angle_coord(o.index)];
+    case Quantity::kSegmentRate: return o.sign * o.scale * s.x[kNq + model::angle_coord(o.index)];
+    case Quantity::kPointVelocityX: {
+      const model::VecQd qd = s.x.tail<kNq>();
+      const Eigen::Vector2d v = model::contact_point_velocity(m, q, qd, o.index);
+      const model::Ground& g = m.ground;
+      return v.x() * g.tx() + v.y() * g.ty();  // along the ground, forward +
+    }
     case Quantity::kComVelocityX: {
       const model::VecQd qd = s.x.tail<kNq>();
       return model::com_velocity(m, q, qd).x();
@@ -108,6 +115,8 @@ void BipedPlant::linearize(const State& st, const Eigen::Ref<const Eigen::Vector
       row[model::angle_coord(model::kJointProximal[o.index])] = -o.sign * o.scale;
     } else if (o.quantity == Quantity::kSegmentAngle) {
       row[model::angle_coord(o.index)] = o.sign * o.scale;
+    } else if (o.quantity == Quantity::kSegmentRate) {
+      row[kNq + model::angle_coord(o.index)] = o.sign * o.scale;
     } else {
       for (int k = 0; k < kNx; ++k) {
         const double h = 1e-6 * (1.0 + std::fabs(s.x[k]));

@@ -43,6 +43,11 @@ bool parse_output_name(const std::string& name, OutputSpec& out) {
     if (rest == "ball_normal_force") { out.quantity = Quantity::kNormalForce; out.part = 1; return true; }
     if (rest == "heel_height") { out.quantity = Quantity::kPointHeight; out.part = 0; return true; }
     if (rest == "ball_height") { out.quantity = Quantity::kPointHeight; out.part = 1; return true; }
+    if (rest == "thigh_rate") { out.quantity = Quantity::kSegmentRate; out.part = 1; return true; }
+    if (rest == "shank_rate") { out.quantity = Quantity::kSegmentRate; out.part = 2; return true; }
+    if (rest == "foot_rate") { out.quantity = Quantity::kSegmentRate; out.part = 3; return true; }
+    if (rest == "heel_velocity") { out.quantity = Quantity::kPointVelocityX; out.part = 0; return true; }
+    if (rest == "ball_velocity") { out.quantity = Quantity::kPointVelocityX; out.part = 1; return true; }
     if (rest == "com_radial_velocity") { out.quantity = Quantity::kComRadialVelocity; return true; }
     return false;
   }
@@ -52,8 +57,8 @@ bool parse_output_name(const std::string& name, OutputSpec& out) {
 std::string output_name_help() {
   return "trunk_angle, com_velocity_x, or <leg>_<what> with <leg> one of swing, stance, front, back, "
          "right, left and <what> one of hip_flexion, knee_flexion, ankle_dorsiflexion, thigh_angle, "
-         "shank_angle, foot_angle, heel_normal_force, ball_normal_force, heel_height, ball_height, "
-         "com_radial_velocity";
+         "shank_angle, foot_angle, thigh_rate, shank_rate, foot_rate, heel_normal_force, "
+         "ball_normal_force, heel_height, ball_height, heel_velocity, ball_velocity, com_radial_velocity";
 }
 
 ResolvedOutput resolve(const OutputSpec& o, const Roles& roles) {
@@ -76,6 +81,7 @@ ResolvedOutput resolve(const OutputSpec& o, const Roles& roles) {
       r.scale = kRadToDeg;
       break;
     case Quantity::kSegmentAngle:
+    case Quantity::kSegmentRate:
       if (o.part == 0) {
         r.index = model::kTrunk;
         r.sign = -1.0;
@@ -89,6 +95,7 @@ ResolvedOutput resolve(const OutputSpec& o, const Roles& roles) {
       break;
     case Quantity::kNormalForce:
     case Quantity::kPointHeight:
+    case Quantity::kPointVelocityX:
       r.index = (o.part == 0) ? model::heel_of(side) : model::ball_of(side);
       break;
     case Quantity::kComRadialVelocity:

@@ -14,6 +14,10 @@
 //   normal force       N     ground normal force of a contact point (constraint outputs)
 //   point height       m     a contact point's distance above the ground, along the normal
 //                            (foot clearance constraints)
+//   segment rate       rad/s the rate of a segment angle (<leg>_thigh_rate, _shank_rate,
+//                            _foot_rate)
+//   point velocity     m/s   a contact point's velocity along the ground, forward +
+//                            (<leg>_heel_velocity, _ball_velocity)
 // In terms of types.hpp: hip flexion = θ_hip, knee flexion = −θ_knee, ankle dorsiflexion =
 // θ_ankle; thigh/shank/foot angle = φ, trunk forward lean = −φ_trunk.
 //
@@ -29,7 +33,13 @@ namespace biped::gait {
 // kComRadialVelocity: d/dt |CoM − ankle| of a leg's ankle (the App. B pendulum's rod
 // lengthening; 0 = the CoM moves on the pendulum's arc, > 0 = the body leaves it, as in a
 // flight phase), m/s.
-enum class Quantity { kJointFlexion, kSegmentAngle, kComVelocityX, kNormalForce, kPointHeight, kComRadialVelocity };
+// kSegmentRate: a segment angle's rate (rad/s, same sign as the angle); kPointVelocityX: a
+// contact point's velocity along the ground (m/s, forward +): with an end-point reference 0 the
+// swing leg arrives at heel contact at rest against the ground (swing-leg retraction).
+enum class Quantity {
+  kJointFlexion, kSegmentAngle, kComVelocityX, kNormalForce, kPointHeight, kComRadialVelocity,
+  kSegmentRate, kPointVelocityX
+};
 enum class LegRole { kNone, kSwing, kStance, kFront, kBack, kRight, kLeft };
 
 // An output as named in the config, before the phase assigns legs to roles.

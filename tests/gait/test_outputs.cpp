@@ -58,5 +58,60 @@ TEST(GaitOutputs, RadialVelocityNameResolvesByRole) {
   EXPECT_NE(gait::output_name_help().find("com_radial_velocity"), std::string::npos);
 }
 
+TEST(GaitOutputs, RatesAreTheTimeDerivativesOfAnglesAndPointPositions) {
+  // <leg>_thigh/shank/foot_rate = d/dt of the segment angle output; <leg>_heel/ball_velocity =
+  // d/dt of the point's position along the ground (tangent t = (cos, sin) of the slope):
+  // central differences of the positions along q̇ (positions only), level and sloped ground.
+  for (double slope : {0.0, 0.1}) {
+    model::Model m = model::default_model();
+    m.ground.slope = slope;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> ang(-0.6, 0.6), rate(-3.0, 3.0);
+    for (int trial = 0; trial < 10; ++trial) {
+      model::VecQd q, qd;
+      q[model::kHipX] = 0.2;
+      q[model::kHipY] = 0.95;
+      qd[model::kHipX] = 1.2 + 0.2 * rate(rng);
+      qd[model::kHipY] = 0.1 * rate(rng);
+      for (int k = model::kPhiTrunk; k < model::kNq; ++k) {
+        q[k] = ang(rng);
+        qd[k] = rate(rng);
+      }
+      const double h = 1e-6;
+      const plant::PlantState s = plant::make_state(m, q, qd);
+      const plant::PlantState sp = plant::make_state(m, model::VecQd(q + h * qd), qd);
+      const plant::PlantState sm = plant::make_state(m, model::VecQd(q - h * qd), qd);
+      gait::Roles roles;
+      roles.stance_or_front = model::kRight;
+      roles.swing_or_back = model::kLeft;
+      for (const char* leg : {"swing_", "stance_"}) {
+        for (const char* seg : {"thigh", "shank", "foot"}) {
+          gait::OutputSpec a, r;
+          ASSERT_TRUE(gait::parse_output_name(std::string(leg) + seg + "_angle", a));
+          ASSERT_TRUE(gait::parse_output_name(std::string(leg) + seg + "_rate", r));
+          EXPECT_EQ(r.quantity, gait::Quantity::kSegmentRate);
+          const gait::ResolvedOutput ra = gait::resolve(a, roles), rr = gait::resolve(r, roles);
+          const double fd = (gait::BipedPlant::output_value(m, ra, sp) - gait::BipedPlant::output_value(m, ra, sm)) / (2 * h);
+          EXPECT_NEAR(gait::BipedPlant::output_value(m, rr, s), fd, 1e-6) << leg << seg << " trial " << trial;
+        }
+        for (int point = 0; point < 2; ++point) {
+          gait::OutputSpec v;
+          ASSERT_TRUE(gait::parse_output_name(std::string(leg) + (point == 0 ? "heel_velocity" : "ball_velocity"), v));
+          EXPECT_EQ(v.quantity, gait::Quantity::kPointVelocityX);
+          const gait::ResolvedOutput rv = gait::resolve(v, roles);
+          auto along = [&](const model::VecQd& qq) {
+            const Eigen::Vector2d p = model::contact_point_position(m, qq, rv.index);
+            return p.x() * std::cos(std::atan(slope)) + p.y() * std::sin(std::atan(slope));
+          };
+          const double fd = (along(q + h * qd) - along(q - h * qd)) / (2 * h);
+          EXPECT_NEAR(gait::BipedPlant::output_value(m, rv, s), fd, 1e-6) << leg << point << " trial " << trial;
+        }
+      }
+    }
+  }
+  EXPECT_NE(gait::output_name_help().find("heel_velocity"), std::string::npos);
+  EXPECT_NE(gait::output_name_help().find("thigh_rate"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace biped
