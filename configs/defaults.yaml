@@ -193,6 +193,9 @@ controller:
     push_off_hip: 1          # in double support (push-off) ...
     push_off_knee: 1
     push_off_ankle: 0.2      # ... the push-off must be able to use the ankles
+    stance_hip: 0            # not in the paper: the stance leg's λ in the swing phase
+    stance_knee: 0           # (0: the joint type's λ above, as for the swing leg)
+    stance_ankle: 0
   min_horizon: 3             # samples: the end point is held this far ahead at the phase end
   push_off_min_horizon: 0    # samples, in double support (its end is a clock); 0: min_horizon
   torque_limit: 250          # N m: |u| bound on every active torque (Eq. 15); 10000 = none

@@ -36,7 +36,8 @@ inline Unit output_unit(const gait::OutputSpec& o) {
     case gait::Quantity::kComVelocityX:
     case gait::Quantity::kComRadialVelocity: return Unit::kMPerS;
     case gait::Quantity::kNormalForce: return Unit::kN;
-    case gait::Quantity::kPointHeight: return Unit::kM;
+    case gait::Quantity::kPointHeight:
+    case gait::Quantity::kCenterOfPressure: return Unit::kM;
   }
   return Unit::kNone;
 }
@@ -145,6 +146,12 @@ void visit(V& v, gait::ControllerSpec& c) {
             "λ of the knees in double support");
     v.field("push_off_ankle", c.push_off_move_suppression[2], Unit::kNone, Range::positive(1e6),
             "λ of the ankles in double support");
+    v.field("stance_hip", c.stance_move_suppression[0], Unit::kNone, Range::non_negative(1e6),
+            "not in the paper: λ of the stance leg's hip in the swing phase; 0: hip's");
+    v.field("stance_knee", c.stance_move_suppression[1], Unit::kNone, Range::non_negative(1e6),
+            "not in the paper: λ of the stance knee in the swing phase; 0: knee's");
+    v.field("stance_ankle", c.stance_move_suppression[2], Unit::kNone, Range::non_negative(1e6),
+            "not in the paper: λ of the stance ankle in the swing phase; 0: ankle's");
   });
   v.field("min_horizon", c.min_horizon, Range::between(1, 100), "minimum horizon (samples)");
   v.field("push_off_min_horizon", c.push_off_min_horizon, Range::between(0, 100),

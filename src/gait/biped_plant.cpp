@@ -64,6 +64,23 @@ double BipedPlant::output_value(const model::Model& m, const ResolvedOutput& o, 
       if (s.contact.mode[o.index] == model::ContactMode::kAir) return 0.0;
       return -m.contact.stiffness_y_N_per_m * gap - m.contact.damping_y_Ns_per_m * vn;
     }
+    case Quantity::kCenterOfPressure: {
+      // the normal forces of the foot's heel and ball (as kNormalForce), their moment about
+      // the ankle along the ground's tangent, divided by their sum
+      const int side = (o.index == model::kFootL) ? model::kLeft : model::kRight;
+      const Eigen::Vector2d ankle = model::kinematics<double>(m.body, q).origin[o.index];
+      const Eigen::Vector2d tangent(m.ground.tx(), m.ground.ty());
+      double f_sum = 0.0, moment = 0.0;
+      for (int point : {model::heel_of(side), model::ball_of(side)}) {
+        ResolvedOutput f;
+        f.quantity = Quantity::kNormalForce;
+        f.index = point;
+        const double fn = output_value(m, f, s);
+        f_sum += fn;
+        moment += fn * (model::contact_point_position(m, q, point) - ankle).dot(tangent);
+      }
+      return f_sum > 1e-9 ? moment / f_sum : 0.0;
+    }
   }
   return 0.0;
 }

@@ -113,6 +113,12 @@ struct ControllerSpec {
   // the swing phase they keep move_suppression's value, so the stance ankle is not the
   // cheapest lever for the swing objectives.
   std::array<double, 3> push_off_move_suppression = {1.0, 1.0, 0.2};
+  // λ of the stance leg's hip, knee and ankle in the swing phase (not in the paper); 0: the
+  // joint type's move_suppression, as for the swing leg. The paper's stance foot stays flat
+  // in single stance and its stance ankle does almost no work (Table 2: +0.6/−4.8 J in a
+  // swing); with one λ per joint type the stance ankle's plantarflexion moves cost the same
+  // as the knee's and can extend the stance knee through the foot (tipping it onto its ball).
+  std::array<double, 3> stance_move_suppression = {0.0, 0.0, 0.0};
   int min_horizon = 3;
   // |u| ≤ limit (Eq. 15) and |Δu| ≤ limit per sample (Eq. 18); ≥ kNoLimit_Nm means none
   static constexpr double kNoLimit_Nm = 1e4;

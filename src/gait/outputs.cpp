@@ -44,6 +44,7 @@ bool parse_output_name(const std::string& name, OutputSpec& out) {
     if (rest == "heel_height") { out.quantity = Quantity::kPointHeight; out.part = 0; return true; }
     if (rest == "ball_height") { out.quantity = Quantity::kPointHeight; out.part = 1; return true; }
     if (rest == "com_radial_velocity") { out.quantity = Quantity::kComRadialVelocity; return true; }
+    if (rest == "center_of_pressure") { out.quantity = Quantity::kCenterOfPressure; return true; }
     return false;
   }
   return false;
@@ -53,7 +54,7 @@ std::string output_name_help() {
   return "trunk_angle, com_velocity_x, or <leg>_<what> with <leg> one of swing, stance, front, back, "
          "right, left and <what> one of hip_flexion, knee_flexion, ankle_dorsiflexion, thigh_angle, "
          "shank_angle, foot_angle, heel_normal_force, ball_normal_force, heel_height, ball_height, "
-         "com_radial_velocity";
+         "com_radial_velocity, center_of_pressure";
 }
 
 ResolvedOutput resolve(const OutputSpec& o, const Roles& roles) {
@@ -92,6 +93,7 @@ ResolvedOutput resolve(const OutputSpec& o, const Roles& roles) {
       r.index = (o.part == 0) ? model::heel_of(side) : model::ball_of(side);
       break;
     case Quantity::kComRadialVelocity:
+    case Quantity::kCenterOfPressure:
       r.index = model::foot_of(side);
       break;
   }

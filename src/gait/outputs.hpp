@@ -14,6 +14,7 @@
 //   normal force       N     ground normal force of a contact point (constraint outputs)
 //   point height       m     a contact point's distance above the ground, along the normal
 //                            (foot clearance constraints)
+//   centre of pressure m     a foot's CoP ahead of its ankle, along the ground (kCenterOfPressure)
 // In terms of types.hpp: hip flexion = θ_hip, knee flexion = −θ_knee, ankle dorsiflexion =
 // θ_ankle; thigh/shank/foot angle = φ, trunk forward lean = −φ_trunk.
 //
@@ -29,7 +30,15 @@ namespace biped::gait {
 // kComRadialVelocity: d/dt |CoM − ankle| of a leg's ankle (the App. B pendulum's rod
 // lengthening; 0 = the CoM moves on the pendulum's arc, > 0 = the body leaves it, as in a
 // flight phase), m/s.
-enum class Quantity { kJointFlexion, kSegmentAngle, kComVelocityX, kNormalForce, kPointHeight, kComRadialVelocity };
+// kCenterOfPressure: the point of application of a foot's ground normal forces (heel and
+// ball, each by the frozen contact's spring-damper law, 0 in the air), its distance ahead of
+// that foot's ankle along the ground, m; 0 for a foot with no load. In single stance the
+// ankle's moment is about this distance times the body weight (foot mass neglected): a
+// CoP under the ankle is a flat, passive stance foot (the paper's), one at the ball a foot
+// pushing off.
+enum class Quantity {
+  kJointFlexion, kSegmentAngle, kComVelocityX, kNormalForce, kPointHeight, kComRadialVelocity, kCenterOfPressure
+};
 enum class LegRole { kNone, kSwing, kStance, kFront, kBack, kRight, kLeft };
 
 // An output as named in the config, before the phase assigns legs to roles.

@@ -65,6 +65,17 @@ std::string fall_check(const model::Model& m, const plant::PlantState& s, const 
 
 }  // namespace
 
+std::array<double, model::kNumJoints> sample_move_suppression(const ControllerSpec& ctrl, Phase phase, int stance) {
+  const auto& lambda = (phase == Phase::kSwing) ? ctrl.move_suppression : ctrl.push_off_move_suppression;
+  std::array<double, model::kNumJoints> l{};
+  for (int j = 0; j < model::kNumJoints; ++j) {
+    l[j] = lambda[j % 3];
+    if (phase == Phase::kSwing && j / 3 == stance && ctrl.stance_move_suppression[j % 3] > 0.0)
+      l[j] = ctrl.stance_move_suppression[j % 3];
+  }
+  return l;
+}
+
 WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpec& ctrl,
                 const plant::IntegratorSettings& plant_settings, const WalkingStart& start,
                 const WalkSettings& settings) {
@@ -230,6 +241,13 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     for (const OutputLimit& l : ps.limits) {
       const ResolvedOutput r = resolve(l.output, roles);
       if (r.quantity == Quantity::kNormalForce && st.s.contact.mode[r.index] == ContactMode::kAir) continue;
+      if (r.quantity == Quantity::kCenterOfPressure) {
+        // a foot on one point has its CoP there, which no move can shift in the frozen contact
+        const int side = (r.index == model::kFootL) ? model::kLeft : model::kRight;
+        if (st.s.contact.mode[model::heel_of(side)] == ContactMode::kAir ||
+            st.s.contact.mode[model::ball_of(side)] == ContactMode::kAir)
+          continue;
+      }
       SampleObjective so;
       so.weight = 0.0;
       so.y_min = l.min;
@@ -287,8 +305,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     build_problem(prob);
     prob.stance = stance_flags();
     prob.linearize_as_air = {};
-    const auto& lambda = (phase == Phase::kSwing) ? ctrl.move_suppression : ctrl.push_off_move_suppression;
-    for (int j = 0; j < model::kNumJoints; ++j) prob.move_suppression[j] = lambda[j % 3];
+    prob.move_suppression = sample_move_suppression(ctrl, phase, stance);
     if (phase != Phase::kSwing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
     prob.step_response = phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response;
     SampleRecord rec;

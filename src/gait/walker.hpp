@@ -14,6 +14,7 @@
 // minimum horizon, where the end-point objective is held until the event comes.
 // Falls (hip too low, trunk past its limit, a knee, the hip or the head at the ground) end
 // the run with status "fell"; a numerical failure with status "failed".
+#include <array>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,11 @@ struct WalkSettings {
   double fall_hip_height_fraction = 0.6;  // of the standing hip height
   double fall_trunk_angle_rad = 60.0 * M_PI / 180.0;
 };
+
+// λ of each joint (model::joint_of order) in a sample of this phase, with `stance` the
+// stance leg (swing phase) or front leg (double support): ControllerSpec's per-type values,
+// the stance leg's replaced by stance_move_suppression's non-zero entries in the swing phase.
+std::array<double, model::kNumJoints> sample_move_suppression(const ControllerSpec& ctrl, Phase phase, int stance);
 
 WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpec& ctrl,
                 const plant::IntegratorSettings& plant_settings, const WalkingStart& start,

@@ -58,5 +58,60 @@ TEST(GaitOutputs, RadialVelocityNameResolvesByRole) {
   EXPECT_NE(gait::output_name_help().find("com_radial_velocity"), std::string::npos);
 }
 
+// A state at rest with the right foot pitched `pitch` rad (toe up +; 0 flat) and its heel
+// pressed `depth` into the ground; the left foot well off it.
+plant::PlantState right_foot_on_ground(const model::Model& m, double depth, double pitch) {
+  model::VecQd q = model::VecQd::Zero();
+  q[model::kHipY] = 1.0;
+  q[model::kPhiThighL] = -0.5;
+  auto heel = [&] { return model::contact_point_position(m, q, model::kHeelR); };
+  auto ball = [&] { return model::contact_point_position(m, q, model::kBallR); };
+  auto foot_pitch = [&] {
+    const Eigen::Vector2d d = ball() - heel();
+    return std::atan2(d.y(), d.x());
+  };
+  for (int it = 0; it < 20; ++it) {  // Newton on φ_foot (the model's sign, whichever it is)
+    const double e = foot_pitch() - pitch, h = 1e-6;
+    q[model::kPhiFootR] += h;
+    const double de = (foot_pitch() - pitch - e) / h;
+    q[model::kPhiFootR] -= h + e / de;
+  }
+  q[model::kHipY] -= heel().y() + depth;
+  return plant::make_state(m, q, model::VecQd::Zero());
+}
+
+TEST(GaitOutputs, CenterOfPressureIsTheForceWeightedPointAheadOfTheAnkle) {
+  const model::Model m = model::default_model();
+  gait::OutputSpec spec;
+  ASSERT_TRUE(gait::parse_output_name("right_center_of_pressure", spec));
+  EXPECT_EQ(spec.quantity, gait::Quantity::kCenterOfPressure);
+  const gait::ResolvedOutput r = gait::resolve(spec, gait::Roles{});
+  EXPECT_EQ(r.index, model::kFootR);
+  const double heel_x = m.body.foot.heel_local_m.x, ball_x = m.body.foot.ball_local_m.x;
+  // flat, both points pressed in equally: midway between heel and ball
+  const plant::PlantState flat = right_foot_on_ground(m, 1e-3, 0.0);
+  ASSERT_NE(flat.contact.mode[model::kHeelR], model::ContactMode::kAir);
+  ASSERT_NE(flat.contact.mode[model::kBallR], model::ContactMode::kAir);
+  EXPECT_NEAR(gait::BipedPlant::output_value(m, r, flat), 0.5 * (heel_x + ball_x), 1e-6);
+  // toe down: the ball pressed in deeper, the CoP moves towards it; by the forces' lever rule
+  const plant::PlantState toe = right_foot_on_ground(m, 1e-3, -0.002);
+  gait::ResolvedOutput fh, fb;
+  fh.quantity = fb.quantity = gait::Quantity::kNormalForce;
+  fh.index = model::kHeelR;
+  fb.index = model::kBallR;
+  const double Fh = gait::BipedPlant::output_value(m, fh, toe), Fb = gait::BipedPlant::output_value(m, fb, toe);
+  ASSERT_GT(Fb, Fh);
+  ASSERT_GT(Fh, 0.0);
+  const double cop = gait::BipedPlant::output_value(m, r, toe);
+  EXPECT_GT(cop, 0.5 * (heel_x + ball_x));
+  EXPECT_LT(cop, ball_x);
+  EXPECT_NEAR(cop, (Fh * heel_x + Fb * ball_x) / (Fh + Fb), 1e-3 * (ball_x - heel_x));
+  // the left foot, in the air: no load, 0
+  gait::OutputSpec left;
+  ASSERT_TRUE(gait::parse_output_name("left_center_of_pressure", left));
+  EXPECT_EQ(gait::BipedPlant::output_value(m, gait::resolve(left, gait::Roles{}), flat), 0.0);
+  EXPECT_NE(gait::output_name_help().find("center_of_pressure"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace biped

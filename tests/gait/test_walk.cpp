@@ -56,3 +56,32 @@ TEST(GaitWalk, EveryRunEndsWithAStatus) {
   EXPECT_NEAR(r.trajectory.time_s.back(), r.t_end_s, 1e-9);
   EXPECT_FALSE(r.samples.empty());
 }
+
+namespace biped {
+namespace {
+
+TEST(GaitWalk, StanceMoveSuppressionReplacesTheStanceLegsLambdaInTheSwingOnly) {
+  gait::ControllerSpec c;
+  c.move_suppression = {1.0, 2.0, 3.0};
+  c.push_off_move_suppression = {0.5, 0.6, 0.7};
+  // off (0): both legs get the per-type values
+  auto l = gait::sample_move_suppression(c, gait::Phase::kSwing, model::kLeft);
+  for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(l[j], c.move_suppression[j % 3]) << j;
+  c.stance_move_suppression = {0.0, 0.4, 10.0};  // stance knee and ankle only
+  l = gait::sample_move_suppression(c, gait::Phase::kSwing, model::kLeft);
+  EXPECT_EQ(l[model::kHipR], 1.0);
+  EXPECT_EQ(l[model::kKneeR], 2.0);
+  EXPECT_EQ(l[model::kAnkleR], 3.0);
+  EXPECT_EQ(l[model::kHipL], 1.0);  // 0: the hip's
+  EXPECT_EQ(l[model::kKneeL], 0.4);
+  EXPECT_EQ(l[model::kAnkleL], 10.0);
+  l = gait::sample_move_suppression(c, gait::Phase::kSwing, model::kRight);
+  EXPECT_EQ(l[model::kAnkleR], 10.0);
+  EXPECT_EQ(l[model::kAnkleL], 3.0);
+  // double support: the push-off values for both legs
+  l = gait::sample_move_suppression(c, gait::Phase::kDoubleSupport, model::kLeft);
+  for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(l[j], c.push_off_move_suppression[j % 3]) << j;
+}
+
+}  // namespace
+}  // namespace biped
