@@ -18,6 +18,7 @@
 //                            _foot_rate)
 //   point velocity     m/s   a contact point's velocity along the ground, forward +
 //                            (<leg>_heel_velocity, _ball_velocity)
+//   centre of pressure m     a foot's CoP ahead of its ankle, along the ground (kCenterOfPressure)
 // In terms of types.hpp: hip flexion = θ_hip, knee flexion = −θ_knee, ankle dorsiflexion =
 // θ_ankle; thigh/shank/foot angle = φ, trunk forward lean = −φ_trunk.
 //
@@ -36,9 +37,15 @@ namespace biped::gait {
 // kSegmentRate: a segment angle's rate (rad/s, same sign as the angle); kPointVelocityX: a
 // contact point's velocity along the ground (m/s, forward +): with an end-point reference 0 the
 // swing leg arrives at heel contact at rest against the ground (swing-leg retraction).
+// kCenterOfPressure: the point of application of a foot's ground normal forces (heel and
+// ball, each by the frozen contact's spring-damper law, 0 in the air), its distance ahead of
+// that foot's ankle along the ground, m; 0 for a foot with no load. In single stance the
+// ankle's moment is about this distance times the body weight (foot mass neglected): a
+// CoP under the ankle is a flat, passive stance foot (the paper's), one at the ball a foot
+// pushing off.
 enum class Quantity {
   kJointFlexion, kSegmentAngle, kComVelocityX, kNormalForce, kPointHeight, kComRadialVelocity,
-  kSegmentRate, kPointVelocityX
+  kSegmentRate, kPointVelocityX, kCenterOfPressure
 };
 enum class LegRole { kNone, kSwing, kStance, kFront, kBack, kRight, kLeft };
 
