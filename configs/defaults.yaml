@@ -193,6 +193,9 @@ controller:
     push_off_hip: 1          # in double support (push-off) ...
     push_off_knee: 1
     push_off_ankle: 0.2      # ... the push-off must be able to use the ankles
+    push_off_front_hip: ~    # the front leg's λ in double support; ~: as push_off_hip ...
+    push_off_front_knee: ~
+    push_off_front_ankle: ~  # (at 0.2 the front ankle is a free lever that slaps the foot down)
   min_horizon: 3             # samples: the end point is held this far ahead at the phase end
   push_off_min_horizon: 0    # samples, in double support (its end is a clock); 0: min_horizon
   torque_limit: 250          # N m: |u| bound on every active torque (Eq. 15); 10000 = none
@@ -250,6 +253,8 @@ gait:
   back_knee_weight: 100              # γ per rad of that objective
   stance_foot_flat_weight: 0         # γ per rad; not in Table C2: stance foot flat in swing (0: off)
   swing_ankle_weight: 0              # γ per rad; not in Table C2: swing ankle at heel contact (0: off)
+  front_foot_flat_weight: 0          # γ per rad; not in Table C2: front foot lowered to flat in double support (0: off)
+  front_foot_flat_time: 0.1          # s after heel contact: that reference reaches flat (human foot flat ~0.1 s)
   # Table C2: the objectives of each phase. output: a name from gait/outputs.hpp (trunk_angle,
   # com_velocity_x, <leg>_<what> with leg swing/stance/front/back/right/left); reference: in
   # the output's unit (deg for angles, m/s, N, m), or `reconstructed` (App. B: the swing femur

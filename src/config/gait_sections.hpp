@@ -128,6 +128,11 @@ void visit_gait(V& v, gait::GaitSpec& g, gait::LegDescriptors& both) {
   v.field("swing_ankle_weight", g.swing_ankle_weight, Unit::kNone, Range::non_negative(1e6),
           "not in Table C2: γ of an end-point objective on the swing ankle at heel contact (reference "
           "swing_ankle_at_contact); 0: off");
+  v.field("front_foot_flat_weight", g.front_foot_flat_weight, Unit::kNone, Range::non_negative(1e6),
+          "not in Table C2: γ of a continuous objective in double support lowering the front foot from its "
+          "heel-contact angle to flat by front_foot_flat_time (a straight reference); 0: off");
+  v.field("front_foot_flat_time", g.front_foot_flat_time_s, Unit::kS, Range::positive(2),
+          "time after heel contact at which that reference reaches flat (human foot flat ~0.1 s)");
   v.section("swing", g.swing, "the swing phase's objectives and limits (Table C2, left)");
   v.section("push_off", g.push_off, "the double-support (push-off) phase's objectives and limits (Table C2, right)");
 }
@@ -145,6 +150,14 @@ void visit(V& v, gait::ControllerSpec& c) {
             "λ of the knees in double support");
     v.field("push_off_ankle", c.push_off_move_suppression[2], Unit::kNone, Range::positive(1e6),
             "λ of the ankles in double support");
+    v.optional_number("push_off_front_hip", c.push_off_front_move_suppression[0], Unit::kNone, Range::positive(1e6),
+                      "λ of the front leg's hip in double support; ~: push_off_hip (both legs alike)");
+    v.optional_number("push_off_front_knee", c.push_off_front_move_suppression[1], Unit::kNone,
+                      Range::positive(1e6), "λ of the front leg's knee in double support; ~: push_off_knee");
+    v.optional_number("push_off_front_ankle", c.push_off_front_move_suppression[2], Unit::kNone,
+                      Range::positive(1e6),
+                      "λ of the front leg's ankle in double support; ~: push_off_ankle (the push-off's "
+                      "cheap ankle is then the front ankle's too)");
   });
   v.field("min_horizon", c.min_horizon, Range::between(1, 100), "minimum horizon (samples)");
   v.field("push_off_min_horizon", c.push_off_min_horizon, Range::between(0, 100),

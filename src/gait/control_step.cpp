@@ -53,6 +53,12 @@ struct ControlStep::Impl {
   }
 };
 
+double ramp_reference(const SampleObjective& so, int m, double dt) {
+  if (so.ramp_time_s <= 0.0) return so.reference;
+  const double left = std::max(0.0, 1.0 - m * dt / so.ramp_time_s);
+  return so.reference + (so.ramp_from - so.reference) * left;
+}
+
 ControlStep::ControlStep(BipedPlant& plant, const ControllerSpec& spec)
     : impl_(std::make_unique<Impl>(plant, spec)) {}
 ControlStep::~ControlStep() = default;
@@ -75,6 +81,9 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
       o.weight = so.weight;
       o.end_sample = 0;
       I.obj.set_reference(r, so.reference);
+      if (so.ramp_time_s > 0.0)
+        for (int k = 0; k < kMaxHorizon; ++k)
+          I.obj.y_ref(r, k) = ramp_reference(so, k + 1, I.spec.sample_time_s);
       I.obj.set_output_limits(r, so.y_min, so.y_max);
       if (so.limit_samples > 0)
         for (int k = so.limit_samples; k < kMaxHorizon; ++k) {

@@ -25,7 +25,15 @@ struct SampleObjective {
   double y_max = std::numeric_limits<double>::infinity();
   int limit_samples = 0;  // > 0: the limits hold for samples 1..limit_samples only
   int limit_from = 1;     // ... and from sample limit_from on (earlier samples unlimited)
+  // ramp_time_s > 0: the reference is not constant but a straight line from ramp_from now to
+  // `reference` ramp_time_s later, `reference` after that (at predicted sample m:
+  // reference + (ramp_from − reference)·max(0, 1 − m·Δt/ramp_time_s))
+  double ramp_from = 0.0;
+  double ramp_time_s = 0.0;
 };
+
+// The reference of `so` at predicted sample m ≥ 1 (sample time dt): `reference`, or its ramp.
+double ramp_reference(const SampleObjective& so, int m, double dt);
 
 struct SampleProblem {
   int horizon = 1;

@@ -52,4 +52,16 @@ GaitSpec basic_gait() {
   return g;
 }
 
+std::array<double, model::kNumJoints> move_suppression_of(const ControllerSpec& c, bool double_support,
+                                                          int front_side) {
+  std::array<double, model::kNumJoints> l{};
+  for (int j = 0; j < model::kNumJoints; ++j) {
+    const int type = j % 3;
+    l[j] = double_support ? c.push_off_move_suppression[type] : c.move_suppression[type];
+    if (double_support && j / 3 == front_side && c.push_off_front_move_suppression[type])
+      l[j] = *c.push_off_front_move_suppression[type];
+  }
+  return l;
+}
+
 }  // namespace biped::gait

@@ -95,6 +95,16 @@ struct GaitSpec {
   // swing_ankle_at_contact_rad (the App. B posture): how flat the foot lands decides how
   // hard its ball slaps down after heel strike. 0 disables it.
   double swing_ankle_weight = 0.0;
+  // Not in Table C2: a continuous objective in double support lowering the front foot from
+  // its angle at heel contact to flat (the ground slope) along a straight reference that
+  // reaches flat front_foot_flat_time_s after heel contact, flat after that. Table C2's
+  // double-support objectives say nothing about the front foot, and with the ball in the air
+  // the linearization sees a plantarflexing front ankle as pushing the shank forward: the
+  // foot slaps down onto its ball within 50 ms and the CoM speed drops by a third (README
+  // "Walking"). Humans lower the foot with eccentric dorsiflexor (tibialis anterior) work and
+  // reach foot flat at ~8-12 % of the gait cycle (~0.1 s). 0 disables it.
+  double front_foot_flat_weight = 0.0;
+  double front_foot_flat_time_s = 0.1;
   PhaseSpec swing;
   PhaseSpec push_off;
 };
@@ -113,6 +123,12 @@ struct ControllerSpec {
   // the swing phase they keep move_suppression's value, so the stance ankle is not the
   // cheapest lever for the swing objectives.
   std::array<double, 3> push_off_move_suppression = {1.0, 1.0, 0.2};
+  // λ of the FRONT leg's hip, knee and ankle in double support; none: push_off_move_suppression
+  // (both legs alike). The push-off's cheap ankle λ is meant for the back ankle's push: the
+  // front ankle at 0.2 is a free lever that the linearization (front ball in the air after
+  // heel strike) sees as pushing the shank forward, while it slaps the foot down onto its
+  // ball (README "Walking").
+  std::array<std::optional<double>, 3> push_off_front_move_suppression{};
   int min_horizon = 3;
   // |u| ≤ limit (Eq. 15) and |Δu| ≤ limit per sample (Eq. 18); ≥ kNoLimit_Nm means none
   static constexpr double kNoLimit_Nm = 1e4;
@@ -163,6 +179,12 @@ struct ControllerSpec {
 // The paper's basic gait (Sect. 3.1): S 0.75 m, V_TO 1.25 m/s, double support 0.17 s, and
 // the objectives of Table C2.
 GaitSpec basic_gait();
+
+// λ of every joint (model::Joint order) in this phase: move_suppression in the swing phase;
+// in double support push_off_move_suppression, the front leg's (front_side) replaced by
+// push_off_front_move_suppression where given.
+std::array<double, model::kNumJoints> move_suppression_of(const ControllerSpec& c, bool double_support,
+                                                          int front_side);
 
 // Table C2's objectives of each phase.
 PhaseSpec table_c2_swing();

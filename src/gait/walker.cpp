@@ -186,8 +186,9 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     }
   }
   // The outputs of the optional objectives beyond Table C2 (gait_spec.hpp).
-  OutputSpec swing_ankle_spec, stance_foot_spec, back_knee_spec;
+  OutputSpec swing_ankle_spec, stance_foot_spec, back_knee_spec, front_foot_spec;
   parse_output_name("swing_ankle_dorsiflexion", swing_ankle_spec);
+  parse_output_name("front_foot_angle", front_foot_spec);
   parse_output_name("stance_foot_angle", stance_foot_spec);
   parse_output_name("back_knee_flexion", back_knee_spec);
 
@@ -227,6 +228,18 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       add_objective(stance_foot_spec, std::atan(m.ground.slope), gait.stance_foot_flat_weight, false);
     if (phase != Phase::kSwing && gait.back_knee_flexion_at_toe_off_rad > 0.0)
       add_objective(back_knee_spec, gait.back_knee_flexion_at_toe_off_rad, gait.back_knee_weight, true);
+    if (phase != Phase::kSwing && gait.front_foot_flat_weight > 0.0 && !res.steps.empty()) {
+      // the front foot lowered from its heel-contact angle to flat by front_foot_flat_time_s
+      const StepRecord& step = res.steps.back();
+      const double flat = std::atan(m.ground.slope);
+      const double phi_hc = step.x_at_contact[model::angle_coord(model::foot_of(stance))];
+      const double left_s = gait.front_foot_flat_time_s - (st.s.t_s - step.t_heel_contact_s);
+      add_objective(front_foot_spec, flat, gait.front_foot_flat_weight, false);
+      if (left_s > 0.0 && gait.front_foot_flat_time_s > 0.0) {
+        p.objectives.back().ramp_from = flat + (phi_hc - flat) * left_s / gait.front_foot_flat_time_s;
+        p.objectives.back().ramp_time_s = left_s;
+      }
+    }
     for (const OutputLimit& l : ps.limits) {
       const ResolvedOutput r = resolve(l.output, roles);
       if (r.quantity == Quantity::kNormalForce && st.s.contact.mode[r.index] == ContactMode::kAir) continue;
@@ -287,8 +300,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     build_problem(prob);
     prob.stance = stance_flags();
     prob.linearize_as_air = {};
-    const auto& lambda = (phase == Phase::kSwing) ? ctrl.move_suppression : ctrl.push_off_move_suppression;
-    for (int j = 0; j < model::kNumJoints; ++j) prob.move_suppression[j] = lambda[j % 3];
+    prob.move_suppression = move_suppression_of(ctrl, phase != Phase::kSwing, stance);
     if (phase != Phase::kSwing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
     prob.step_response = phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response;
     SampleRecord rec;

@@ -1,0 +1,46 @@
+// The double-support options for the front foot (README "Walking", the ball slap): the front
+// leg's own move suppression and the ramped reference of the front-foot-flat objective.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gait/control_step.hpp"
+#include "gait/gait_spec.hpp"
+
+namespace biped {
+namespace {
+
+TEST(GaitFrontFoot, MoveSuppressionOfTheFrontLegOnlyInDoubleSupport) {
+  gait::ControllerSpec c;
+  c.move_suppression = {1.0, 1.0, 1.0};
+  c.push_off_move_suppression = {0.3, 0.3, 0.2};
+  // not given: both legs alike, as before
+  auto l = gait::move_suppression_of(c, true, model::kLeft);
+  for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(l[j], c.push_off_move_suppression[j % 3]);
+  c.push_off_front_move_suppression[2] = 1.0;  // the front ankle only
+  l = gait::move_suppression_of(c, true, model::kLeft);
+  EXPECT_EQ(l[model::joint_of(model::kLeft, 2)], 1.0);
+  EXPECT_EQ(l[model::joint_of(model::kRight, 2)], 0.2);  // the back ankle keeps the push-off's λ
+  EXPECT_EQ(l[model::joint_of(model::kLeft, 1)], 0.3);
+  l = gait::move_suppression_of(c, true, model::kRight);
+  EXPECT_EQ(l[model::joint_of(model::kRight, 2)], 1.0);
+  EXPECT_EQ(l[model::joint_of(model::kLeft, 2)], 0.2);
+  // the swing phase ignores it
+  l = gait::move_suppression_of(c, false, model::kLeft);
+  for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(l[j], 1.0);
+}
+
+TEST(GaitFrontFoot, RampedReferenceReachesItsValueAfterTheRampTime) {
+  gait::SampleObjective so;
+  so.reference = 0.0;
+  EXPECT_EQ(gait::ramp_reference(so, 3, 0.03), 0.0);  // no ramp: constant
+  so.ramp_from = 0.6;
+  so.ramp_time_s = 0.09;  // three samples of 0.03 s
+  EXPECT_NEAR(gait::ramp_reference(so, 1, 0.03), 0.4, 1e-12);
+  EXPECT_NEAR(gait::ramp_reference(so, 2, 0.03), 0.2, 1e-12);
+  EXPECT_NEAR(gait::ramp_reference(so, 3, 0.03), 0.0, 1e-12);
+  EXPECT_EQ(gait::ramp_reference(so, 10, 0.03), 0.0);  // flat after the ramp
+}
+
+}  // namespace
+}  // namespace biped
