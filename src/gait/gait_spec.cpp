@@ -52,4 +52,17 @@ GaitSpec basic_gait() {
   return g;
 }
 
+std::array<double, model::kNumJoints> move_suppression_of(const ControllerSpec& c, bool double_support,
+                                                          int stance_or_front) {
+  std::array<double, model::kNumJoints> l{};
+  for (int j = 0; j < model::kNumJoints; ++j) {
+    const int type = j % 3;
+    l[j] = double_support ? c.push_off_move_suppression[type] : c.move_suppression[type];
+    if (j / 3 != stance_or_front) continue;
+    const auto& own = double_support ? c.push_off_front_move_suppression[type] : c.stance_move_suppression[type];
+    if (own) l[j] = *own;
+  }
+  return l;
+}
+
 }  // namespace biped::gait

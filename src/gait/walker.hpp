@@ -80,11 +80,6 @@ struct WalkSettings {
   double fall_trunk_angle_rad = 60.0 * M_PI / 180.0;
 };
 
-// λ of each joint (model::joint_of order) in a sample of this phase, with `stance` the
-// stance leg (swing phase) or front leg (double support): ControllerSpec's per-type values,
-// the stance leg's replaced by stance_move_suppression's non-zero entries in the swing phase.
-std::array<double, model::kNumJoints> sample_move_suppression(const ControllerSpec& ctrl, Phase phase, int stance);
-
 WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpec& ctrl,
                 const plant::IntegratorSettings& plant_settings, const WalkingStart& start,
                 const WalkSettings& settings = {});
