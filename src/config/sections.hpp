@@ -153,6 +153,16 @@ void visit(V& v, plant::IntegratorSettings& s) {
           "CVODE mxstep: internal steps per advance() before it fails");
   v.field("max_events_per_call", s.max_events_per_call, Range::at_least(1),
           "contact mode switches per advance() before it fails (chattering)");
+  v.choice("jacobian", s.jacobian,
+           Choices<plant::JacobianMethod>{
+               {"difference_quotient", plant::JacobianMethod::kDifferenceQuotient,
+                "CVODE's dense difference quotients (18 right-hand sides each)"},
+               {"analytic", plant::JacobianMethod::kAnalytic,
+                "exact, by forward-mode AD of the dynamics (plant/linearize.hpp)"}},
+           "the Jacobian of CVODE's Newton iteration (changes results only within the tolerances)");
+  v.field("continuation", s.continuation,
+          "an advance() starting where the last ended (same state, modes, input) continues CVODE "
+          "instead of re-initialising it (changes results only within the tolerances)");
 }
 
 }  // namespace biped::config

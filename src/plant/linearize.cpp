@@ -45,8 +45,13 @@ XVec rhs(const model::Model& m, const XVec& x, const model::ContactState& cs,
 
 }  // namespace
 
-void linearize(const model::Model& m, const XVec& x, const model::ContactState& cs,
-               const model::PlantInput& in, Linearization& out) {
+namespace {
+
+// The state Jacobian A = ∂F/∂x by AD of mass_and_forces (linearize.hpp); returns the Cholesky
+// factor of M(q) and writes q̈ for the callers that need them.
+Eigen::LLT<model::MatQd> state_jacobian_ad(const model::Model& m, const XVec& x, const model::ContactState& cs,
+                                           const model::PlantInput& in,
+                                           Eigen::Matrix<double, kNx, kNx>& A, model::VecQd& qdd) {
   // seed: q_i and q̇_i carry unit derivatives in directions i and 9 + i
   model::VecQ<AD> q, qd;
   for (int i = 0; i < kNq; ++i) {
@@ -66,7 +71,7 @@ void linearize(const model::Model& m, const XVec& x, const model::ContactState& 
     for (int c = 0; c < kNq; ++c) Mv(r, c) = M(r, c).value();
   }
   const Eigen::LLT<model::MatQd> llt(Mv);
-  const model::VecQd qdd = llt.solve(fv);
+  qdd = llt.solve(fv);
 
   // ∂q̈/∂x = M⁻¹ (∂f/∂x − (∂M/∂x) q̈): G(r, k) = ∂f_r/∂x_k − Σ_c ∂M_rc/∂x_k q̈_c
   Eigen::Matrix<double, kNq, kNx> G;
@@ -76,13 +81,28 @@ void linearize(const model::Model& m, const XVec& x, const model::ContactState& 
     G.row(r) = g.transpose();
   }
 
-  out.A.setZero();
-  out.A.topRightCorner<kNq, kNq>().setIdentity();
-  out.A.bottomRows<kNq>() = llt.solve(G);
+  A.topLeftCorner<kNq, kNq>().setZero();
+  A.topRightCorner<kNq, kNq>().setIdentity();
+  A.bottomRows<kNq>() = llt.solve(G);
+  return llt;
+}
+
+}  // namespace
+
+void linearize(const model::Model& m, const XVec& x, const model::ContactState& cs,
+               const model::PlantInput& in, Linearization& out) {
+  model::VecQd qdd;
+  const Eigen::LLT<model::MatQd> llt = state_jacobian_ad(m, x, cs, in, out.A, qdd);
   out.B.setZero();
   out.B.bottomRows<kNq>() = llt.solve(torque_map(m));
   out.f.head<kNq>() = x.tail<kNq>();
   out.f.tail<kNq>() = qdd;
+}
+
+void state_jacobian(const model::Model& m, const XVec& x, const model::ContactState& cs,
+                    const model::PlantInput& in, Eigen::Matrix<double, kNx, kNx>& A) {
+  model::VecQd qdd;
+  state_jacobian_ad(m, x, cs, in, A, qdd);
 }
 
 void linearize_fd(const model::Model& m, const XVec& x, const model::ContactState& cs,

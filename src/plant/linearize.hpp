@@ -44,6 +44,12 @@ void linearize(const model::Model& model, const Eigen::Matrix<double, model::kNx
                const model::ContactState& contact, const model::PlantInput& input,
                Linearization& out);
 
+// A_c = ∂F/∂x alone, as `linearize` computes it (no B_c, no F): the Jacobian the plant hands
+// CVODE (IntegratorSettings::jacobian = kAnalytic, plant.hpp). No heap allocation.
+void state_jacobian(const model::Model& model, const Eigen::Matrix<double, model::kNx, 1>& x,
+                    const model::ContactState& contact, const model::PlantInput& input,
+                    Eigen::Matrix<double, model::kNx, model::kNx>& A);
+
 // Central finite differences of model::forward_dynamics (reference; 2·(18 + 6) evaluations).
 void linearize_fd(const model::Model& model, const Eigen::Matrix<double, model::kNx, 1>& x,
                   const model::ContactState& contact, const model::PlantInput& input,

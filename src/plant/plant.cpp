@@ -3,14 +3,18 @@
 #include "plant/plant.hpp"
 
 #include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_matrix.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "plant/linearize.hpp"
 
 namespace biped::plant {
 
@@ -22,6 +26,11 @@ namespace {
 
 int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* user) {
   return static_cast<Plant*>(user)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+int jac_callback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user, N_Vector, N_Vector,
+                 N_Vector) {
+  return static_cast<Plant*>(user)->jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J));
 }
 
 int root_callback(realtype t, N_Vector y, realtype* g, void* user) {
@@ -72,6 +81,15 @@ struct Plant::Sundials {
   Sundials& operator=(const Sundials&) = delete;
 };
 
+namespace {
+bool same_contact(const model::ContactState& a, const model::ContactState& b) {
+  return a.mode == b.mode && a.anchor_x == b.anchor_x && a.anchor_y == b.anchor_y;
+}
+bool same_input(const model::PlantInput& a, const model::PlantInput& b) {
+  return a.torque_Nm == b.torque_Nm && a.stance == b.stance;
+}
+}  // namespace
+
 Plant::Plant(const model::Model& model, const IntegratorSettings& settings)
     : model_(model), settings_(settings), sun_(std::make_unique<Sundials>()) {
   void* cv = sun_->cvode;
@@ -80,6 +98,7 @@ Plant::Plant(const model::Model& model, const IntegratorSettings& settings)
   check(CVodeSetErrHandlerFn(cv, error_callback, this), "CVodeSetErrHandlerFn");
   check(CVodeSStolerances(cv, settings_.relative_tolerance, settings_.absolute_tolerance), "CVodeSStolerances");
   check(CVodeSetLinearSolver(cv, sun_->LS, sun_->A), "CVodeSetLinearSolver");
+  if (settings_.jacobian == JacobianMethod::kAnalytic) check(CVodeSetJacFn(cv, jac_callback), "CVodeSetJacFn");
   check(CVodeSetMaxNumSteps(cv, settings_.max_steps_per_call), "CVodeSetMaxNumSteps");
   if (settings_.max_step_s > 0.0) check(CVodeSetMaxStep(cv, settings_.max_step_s), "CVodeSetMaxStep");
   check(CVodeRootInit(cv, kNumRoots, root_callback), "CVodeRootInit");
@@ -98,6 +117,21 @@ int Plant::rhs(double /*t*/, const double* x, double* xdot) {
     xdot[kNq + i] = qdd[i];
   }
   return 0;
+}
+
+int Plant::jacobian(double /*t*/, const double* x, double* J) {
+  const Eigen::Map<const Eigen::Matrix<double, kNx, 1>> xv(x);
+  Eigen::Map<Eigen::Matrix<double, kNx, kNx>> A(J);  // SUNDIALS dense: column-major, kNx × kNx
+  Eigen::Matrix<double, kNx, kNx> a;
+  state_jacobian(model_, xv, contact_, *input_, a);
+  if (!a.allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
+  A = a;
+  return 0;
+}
+
+void Plant::bind(const model::ContactState& contact, const model::PlantInput& input) {
+  contact_ = contact;
+  input_ = &input;
 }
 
 namespace {
@@ -165,16 +199,26 @@ AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, 
     state.contact = contact_;
     return res;
   };
+  // CVODE's counters run from the last CVodeReInit: subtract what an earlier call that this
+  // one continues (IntegratorSettings::continuation) has already counted
+  // CVODE's counters run from the last CVodeReInit: what an earlier call that this one
+  // continues (IntegratorSettings::continuation) has counted is subtracted
   auto collect = [&]() {
-    long nst = 0, nfe = 0, nje = 0;
-    CVodeGetNumSteps(cv, &nst);
-    CVodeGetNumRhsEvals(cv, &nfe);
-    CVodeGetNumJacEvals(cv, &nje);
+    PlantStats now;
+    CVodeGetNumSteps(cv, &now.steps);
+    CVodeGetNumRhsEvals(cv, &now.rhs_evals);
+    CVodeGetNumJacEvals(cv, &now.jac_evals);
+    CVodeGetNumLinSolvSetups(cv, &now.lin_setups);
+    CVodeGetNumNonlinSolvIters(cv, &now.newton_iters);
+    const long nst = now.steps - counted_.steps;
     res.steps += static_cast<int>(nst);
-    res.rhs_evals += static_cast<int>(nfe);
+    res.rhs_evals += static_cast<int>(now.rhs_evals - counted_.rhs_evals);
     stats_.steps += nst;
-    stats_.rhs_evals += nfe;
-    stats_.jac_evals += nje;
+    stats_.rhs_evals += now.rhs_evals - counted_.rhs_evals;
+    stats_.jac_evals += now.jac_evals - counted_.jac_evals;
+    stats_.lin_setups += now.lin_setups - counted_.lin_setups;
+    stats_.newton_iters += now.newton_iters - counted_.newton_iters;
+    counted_ = now;
   };
   auto restart = [&](double t0) -> bool {
     int dirs[kNumRoots];
@@ -182,13 +226,25 @@ AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, 
       dirs[2 * c] = (contact_.mode[c] == ContactMode::kAir) ? -1 : +1;
       dirs[2 * c + 1] = -1;
     }
+    counted_ = {};
     return CVodeReInit(cv, t0, sun_->y) >= 0 && CVodeSetRootDirection(cv, dirs) >= 0 &&
            CVodeSetStopTime(cv, t_end) >= 0;
   };
 
   if (!(dt_s > 0.0)) return res;
   last_error_.clear();
-  if (!restart(t)) return fail("CVodeReInit failed: " + last_error_);
+  // continuation: this call starts exactly where the last one ended without an event, with
+  // the same modes and input, so CVODE's history (step size, order) is still this trajectory's
+  const bool resume = settings_.continuation && resume_.valid && resume_.t_s == state.t_s &&
+                      resume_.x == state.x && same_contact(resume_.contact, state.contact) &&
+                      same_input(resume_.input, input);
+  resume_.valid = false;
+  if (resume) {
+    ++stats_.continued_calls;
+    if (CVodeSetStopTime(cv, t_end) < 0) return fail("CVodeSetStopTime failed: " + last_error_);
+  } else if (!restart(t)) {
+    return fail("CVodeReInit failed: " + last_error_);
+  }
 
   int rootsfound[kNumRoots];
   while (true) {
@@ -258,6 +314,13 @@ AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, 
   for (int i = 0; i < kNx; ++i) state.x[i] = y[i];
   state.t_s = t_end;
   state.contact = contact_;
+  if (settings_.continuation && res.events == 0) {
+    resume_.valid = true;
+    resume_.t_s = state.t_s;
+    resume_.x = state.x;
+    resume_.contact = state.contact;
+    resume_.input = input;
+  }
   return res;
 }
 

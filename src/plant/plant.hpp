@@ -41,7 +41,10 @@ struct PlantStats {
   long steps = 0;
   long rhs_evals = 0;
   long jac_evals = 0;
+  long lin_setups = 0;     // CVODE linear-solver setups (I − γJ formed and LU-factored)
+  long newton_iters = 0;   // CVODE nonlinear (Newton) iterations
   long events = 0;
+  long continued_calls = 0;  // advance() calls that continued the previous one (no CVodeReInit)
 };
 
 class Plant {
@@ -65,6 +68,11 @@ class Plant {
   // Internal: called by the CVODE callbacks.
   int rhs(double t, const double* x, double* xdot);
   int roots(double t, const double* x, double* g);
+  // ∂(rhs)/∂x into J (column-major kNx × kNx) with IntegratorSettings::jacobian = kAnalytic.
+  int jacobian(double t, const double* x, double* J);
+  // Sets the contact state and input that rhs() and jacobian() read (advance() sets them
+  // itself; for tests of the callbacks). `input` must outlive the calls.
+  void bind(const model::ContactState& contact, const model::PlantInput& input);
   void set_error(const std::string& msg) { last_error_ = msg; }
 
  private:
@@ -77,6 +85,15 @@ class Plant {
   model::ContactState contact_;
   std::string last_error_;
   PlantStats stats_;
+  PlantStats counted_;  // CVODE's counters already added to stats_ since the last CVodeReInit
+  // where the last advance() ended (IntegratorSettings::continuation)
+  struct Resume {
+    bool valid = false;
+    double t_s = 0.0;
+    StateVector x;
+    model::ContactState contact;
+    model::PlantInput input;
+  } resume_;
 };
 
 // Quantities at a state that the recorder stores: contact forces, passive joint moments.

@@ -2,12 +2,26 @@
 // Integrator settings of the plant (CVODE, BDF with a dense direct linear solver).
 namespace biped::plant {
 
+// The Jacobian ∂F/∂x of the right-hand side that CVODE's Newton iteration uses. It changes
+// only how fast the Newton iteration converges, not what it converges to: the two differ in
+// the results by the integrator's tolerance, not more (README "Speed").
+enum class JacobianMethod {
+  kDifferenceQuotient,  // CVODE's own dense difference quotients (18 RHS evaluations each)
+  kAnalytic,            // plant::state_jacobian (linearize.hpp): forward-mode AD, exact
+};
+
 struct IntegratorSettings {
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;   // on q (m, rad) and q̇ (m/s, rad/s)
   double max_step_s = 0.0;            // 0: no limit
   int max_steps_per_call = 20000;     // CVODE mxstep per advance()
   int max_events_per_call = 200;      // mode switches per advance() before giving up (chattering)
+  JacobianMethod jacobian = JacobianMethod::kDifferenceQuotient;
+  // An advance() that starts exactly where the previous one ended (same time, state, contact
+  // modes and input, no mode switch in between) continues CVODE's integration — its step
+  // size, order and history — instead of re-initialising it at order 1 with a tiny first
+  // step. Changes the results within the tolerances, not more (README "Speed").
+  bool continuation = false;
 };
 
 }  // namespace biped::plant

@@ -10,7 +10,10 @@
 //                           `biped simulate` does, with the trajectory recorder
 // Counters per simulated second (one iteration): cvode_steps; rhs_evals, the integrator's
 // own right-hand-side calls (CVodeGetNumRhsEvals: NOT those of its difference-quotient
-// Jacobians, 18 more per jac_evals); jac_evals; events (contact mode switches).
+// Jacobians, 18 more per jac_evals); jac_evals; lin_setups (I − γJ formed and factored);
+// events (contact mode switches).
+// Arguments (README "Speed"): /J/C with J = 0 CVODE's difference-quotient Jacobian, 1 the
+// analytic one (IntegratorSettings::jacobian); C = 1 continuation across advance() calls.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -45,11 +48,20 @@ void report(benchmark::State& state, const plant::PlantStats& a, const plant::Pl
   state.counters["cvode_steps"] = per_iter(b.steps - a.steps);
   state.counters["rhs_evals"] = per_iter(b.rhs_evals - a.rhs_evals);
   state.counters["jac_evals"] = per_iter(b.jac_evals - a.jac_evals);
+  state.counters["lin_setups"] = per_iter(b.lin_setups - a.lin_setups);
   state.counters["events"] = per_iter(b.events - a.events);
 }
 
+plant::IntegratorSettings settings_of(const benchmark::State& state) {
+  plant::IntegratorSettings s;
+  s.jacobian = state.range(0) ? plant::JacobianMethod::kAnalytic : plant::JacobianMethod::kDifferenceQuotient;
+  s.continuation = state.range(1) != 0;
+  return s;
+}
+
 void BM_PlantOneSecond10ms(benchmark::State& state) {
-  const Fall f;
+  Fall f;
+  f.settings = settings_of(state);
   plant::Plant p(f.m, f.settings);
   const model::PlantInput zero;
   const plant::PlantStats before = p.stats();
@@ -65,10 +77,11 @@ void BM_PlantOneSecond10ms(benchmark::State& state) {
   }
   report(state, before, p.stats());
 }
-BENCHMARK(BM_PlantOneSecond10ms)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlantOneSecond10ms)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 void BM_PassiveRunOneSecond(benchmark::State& state) {
-  const Fall f;
+  Fall f;
+  f.settings = settings_of(state);
   plant::PassiveRunSettings rs;
   rs.duration_s = 1.0;
   rs.record_rate_Hz = 500.0;
@@ -82,11 +95,12 @@ void BM_PassiveRunOneSecond(benchmark::State& state) {
     total.steps += r.stats.steps;
     total.rhs_evals += r.stats.rhs_evals;
     total.jac_evals += r.stats.jac_evals;
+    total.lin_setups += r.stats.lin_setups;
     total.events += r.stats.events;
     benchmark::DoNotOptimize(r.trajectory.q.data());
   }
   report(state, plant::PlantStats{}, total);
 }
-BENCHMARK(BM_PassiveRunOneSecond)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PassiveRunOneSecond)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
