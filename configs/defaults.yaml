@@ -159,6 +159,8 @@ integrator:
                                 # only within the tolerances (README "Speed")
   continuation: false           # bool: an advance() that starts where the last one ended (same
                                 # state, modes, input) continues CVODE instead of restarting it
+  linear_solver: sundials_dense # sundials_dense (SUNLinSol_Dense) | eigen_lu (the same pivoted LU
+                                # by Eigen's fixed-size 18 × 18 PartialPivLU; rounding differences)
 
 # ---- simulation ----------------------------------------------------------------------------
 simulation:
@@ -231,6 +233,7 @@ controller:
     max_events_per_call: 200
     jacobian: difference_quotient
     continuation: false
+    linear_solver: sundials_dense
 
 # ---- gait (Sect. 2.2, App. B) --------------------------------------------------------------
 # Exactly two of step_length (S), step_time (T), push_off_speed (V_TO) for each leg; the third

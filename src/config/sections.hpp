@@ -163,6 +163,12 @@ void visit(V& v, plant::IntegratorSettings& s) {
   v.field("continuation", s.continuation,
           "an advance() starting where the last ended (same state, modes, input) continues CVODE "
           "instead of re-initialising it (changes results only within the tolerances)");
+  v.choice("linear_solver", s.linear_solver,
+           Choices<plant::LinearSolverKind>{
+               {"sundials_dense", plant::LinearSolverKind::kSundialsDense, "SUNLinSol_Dense"},
+               {"eigen_lu", plant::LinearSolverKind::kEigenLu,
+                "the same partial-pivoting LU by Eigen's fixed-size 18 × 18 PartialPivLU"}},
+           "the dense solver of CVODE's Newton systems (the two differ by rounding)");
 }
 
 }  // namespace biped::config

@@ -10,6 +10,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -48,6 +49,67 @@ void check(int flag, const char* fn) {
 
 constexpr int kNumRoots = 2 * model::kNumContacts;
 
+// IntegratorSettings::linear_solver = kEigenLu: a SUNDIALS direct linear solver on the same
+// dense matrix (I − γJ, formed by CVODE) that factors it with Eigen's fixed-size 18 × 18
+// partial-pivoting LU instead of SUNDIALS' generic loops (SUNDlsMat_denseGETRF/GETRS, a
+// third of a walk's instructions). The same algorithm (row pivoting on the largest entry):
+// the solutions differ from SUNLinSol_Dense's by rounding only.
+using Mat18 = Eigen::Matrix<double, kNx, kNx>;
+using Vec18 = Eigen::Matrix<double, kNx, 1>;
+struct EigenLuContent {
+  Eigen::PartialPivLU<Mat18> lu;
+  sunindextype last_flag = 0;
+};
+EigenLuContent& lu_content(SUNLinearSolver S) { return *static_cast<EigenLuContent*>(S->content); }
+
+SUNLinearSolver_Type eigen_lu_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID eigen_lu_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int eigen_lu_initialize(SUNLinearSolver S) {
+  lu_content(S).last_flag = 0;
+  return SUNLS_SUCCESS;
+}
+int eigen_lu_setup(SUNLinearSolver S, SUNMatrix A) {
+  EigenLuContent& c = lu_content(S);
+  c.lu.compute(Eigen::Map<const Mat18>(SUNDenseMatrix_Data(A)));
+  // a zero pivot: singular (recoverable, as SUNLinSol_Dense reports it)
+  const auto d = c.lu.matrixLU().diagonal();
+  for (int i = 0; i < kNx; ++i) {
+    if (d[i] == 0.0 || !std::isfinite(d[i])) {
+      c.last_flag = i + 1;
+      return SUNLS_LUFACT_FAIL;
+    }
+  }
+  c.last_flag = 0;
+  return SUNLS_SUCCESS;
+}
+int eigen_lu_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+  Eigen::Map<Vec18>(N_VGetArrayPointer(x)) = lu_content(S).lu.solve(Eigen::Map<const Vec18>(N_VGetArrayPointer(b)));
+  lu_content(S).last_flag = 0;
+  return SUNLS_SUCCESS;
+}
+sunindextype eigen_lu_last_flag(SUNLinearSolver S) { return lu_content(S).last_flag; }
+int eigen_lu_free(SUNLinearSolver S) {
+  if (!S) return SUNLS_SUCCESS;
+  delete static_cast<EigenLuContent*>(S->content);
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+
+SUNLinearSolver make_eigen_lu(SUNContext ctx) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S) return nullptr;
+  S->ops->gettype = eigen_lu_type;
+  S->ops->getid = eigen_lu_id;
+  S->ops->initialize = eigen_lu_initialize;
+  S->ops->setup = eigen_lu_setup;
+  S->ops->solve = eigen_lu_solve;
+  S->ops->lastflag = eigen_lu_last_flag;
+  S->ops->free = eigen_lu_free;
+  S->content = new EigenLuContent;
+  return S;
+}
+
 }  // namespace
 
 // RAII owner of every SUNDIALS handle of one plant.
@@ -58,14 +120,14 @@ struct Plant::Sundials {
   SUNLinearSolver LS = nullptr;
   void* cvode = nullptr;
 
-  Sundials() {
+  explicit Sundials(LinearSolverKind kind) {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = N_VNew_Serial(kNx, ctx);
     if (!y) throw std::runtime_error("N_VNew_Serial failed");
     N_VConst(0.0, y);
     A = SUNDenseMatrix(kNx, kNx, ctx);
     if (!A) throw std::runtime_error("SUNDenseMatrix failed");
-    LS = SUNLinSol_Dense(y, A, ctx);
+    LS = kind == LinearSolverKind::kEigenLu ? make_eigen_lu(ctx) : SUNLinSol_Dense(y, A, ctx);
     if (!LS) throw std::runtime_error("SUNLinSol_Dense failed");
     cvode = CVodeCreate(CV_BDF, ctx);
     if (!cvode) throw std::runtime_error("CVodeCreate failed");
@@ -91,7 +153,7 @@ bool same_input(const model::PlantInput& a, const model::PlantInput& b) {
 }  // namespace
 
 Plant::Plant(const model::Model& model, const IntegratorSettings& settings)
-    : model_(model), settings_(settings), sun_(std::make_unique<Sundials>()) {
+    : model_(model), settings_(settings), sun_(std::make_unique<Sundials>(settings.linear_solver)) {
   void* cv = sun_->cvode;
   check(CVodeInit(cv, rhs_callback, 0.0, sun_->y), "CVodeInit");
   check(CVodeSetUserData(cv, this), "CVodeSetUserData");

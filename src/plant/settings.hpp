@@ -10,6 +10,12 @@ enum class JacobianMethod {
   kAnalytic,            // plant::state_jacobian (linearize.hpp): forward-mode AD, exact
 };
 
+// The dense linear solver of the Newton iteration's 18 × 18 systems (I − γJ) δ = r.
+enum class LinearSolverKind {
+  kSundialsDense,  // SUNLinSol_Dense: SUNDIALS' LU with partial pivoting
+  kEigenLu,        // the same LU by Eigen's fixed-size PartialPivLU (rounding-level differences)
+};
+
 struct IntegratorSettings {
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;   // on q (m, rad) and q̇ (m/s, rad/s)
@@ -22,6 +28,7 @@ struct IntegratorSettings {
   // size, order and history — instead of re-initialising it at order 1 with a tiny first
   // step. Changes the results within the tolerances, not more (README "Speed").
   bool continuation = false;
+  LinearSolverKind linear_solver = LinearSolverKind::kSundialsDense;
 };
 
 }  // namespace biped::plant

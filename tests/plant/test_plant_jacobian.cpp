@@ -268,3 +268,24 @@ TEST(PlantJacobian, ContinuationRestartsOnAnotherStateOrInput) {
   ASSERT_EQ(fresh.advance(f, in, 0.01).status, plant::AdvanceStatus::kOk);
   EXPECT_EQ((f.x - other.x).cwiseAbs().maxCoeff(), 0.0);
 }
+
+// Eigen's fixed-size LU solves CVODE's Newton systems as SUNLinSol_Dense does (the same
+// partial pivoting): the drop ends at the same state within the tolerances, with every
+// combination of the Jacobian and the continuation.
+TEST(PlantJacobian, EigenLuIntegratesLikeSundialsDense) {
+  for (const bool analytic : {false, true}) {
+    for (const bool cont : {false, true}) {
+      plant::IntegratorSettings a, b;
+      a.jacobian = b.jacobian = analytic ? plant::JacobianMethod::kAnalytic : plant::JacobianMethod::kDifferenceQuotient;
+      a.continuation = b.continuation = cont;
+      b.linear_solver = plant::LinearSolverKind::kEigenLu;
+      const DropRun ra = drop(a, 0.002, 0.3), rb = drop(b, 0.002, 0.3);
+      for (int c = 0; c < model::kNumContacts; ++c) EXPECT_EQ(ra.s.contact.mode[c], rb.s.contact.mode[c]);
+      EXPECT_LT(max_diff(ra.s, rb.s), 1e-4) << analytic << cont;
+      EXPECT_EQ(ra.stats.events, rb.stats.events);
+      RecordProperty(std::string("steps_") + (analytic ? "an" : "dq") + (cont ? "_cont" : ""),
+                     std::to_string(ra.stats.steps) + " vs " + std::to_string(rb.stats.steps) + ", max diff " +
+                         std::to_string(max_diff(ra.s, rb.s)));
+    }
+  }
+}
