@@ -11,6 +11,9 @@
 //     responses, matrices, free response, QP, plant, bookkeeping; wall-clock seconds of the
 //     walking thread, with their percentages of the stages' sum and "other" = wall − sum);
 //   - the controller samples and CPU per sample;
+//   - CVODE's work per sample in the real plant and in the free responses (plant::PlantStats:
+//     advance() calls and how many of them continued the last one, steps, RHS evaluations,
+//     Jacobians, LU setups, Newton iterations, contact mode switches);
 //   - peak memory of the process (getrusage ru_maxrss) before and after the walks;
 //   - the first steps' descriptors (S, T, V_TO), so an approximation option's effect on
 //     the gait can be read beside its effect on CPU (--set controller.move_blocks=4 ...).
@@ -66,6 +69,7 @@ struct RunFigures {
   int cycles = 0;           // complete gait cycles (the walker's count)
   std::string status, message;
   gait::StageTiming timing;
+  plant::PlantStats plant, prediction;
   std::vector<gait::StepRecord> steps;
 };
 
@@ -137,6 +141,18 @@ std::string to_json(const Report& r) {
   for (std::size_t i = 0; i < st.size(); ++i) j += fmt::format("{}\"{}\": {}", i ? ", " : "", st[i].name, json::number(st[i].seconds));
   j += fmt::format(", \"other\": {}", json::number(b.wall_s - sum));
   j += "}, ";
+  j += "\"cvode_per_sample\": {";
+  for (int w = 0; w < 2; ++w) {
+    const plant::PlantStats& p = w == 0 ? b.plant : b.prediction;
+    const double n = static_cast<double>(b.samples);
+    j += fmt::format("{}\"{}\": {{\"advance_calls\": {}, \"continued_calls\": {}, \"steps\": {}, \"rhs_evals\": {}, "
+                     "\"jac_evals\": {}, \"lin_setups\": {}, \"newton_iters\": {}, \"events\": {}}}",
+                     w ? ", " : "", w ? "prediction" : "plant", json::number(p.advance_calls / n),
+                     json::number(p.continued_calls / n), json::number(p.steps / n), json::number(p.rhs_evals / n),
+                     json::number(p.jac_evals / n), json::number(p.lin_setups / n), json::number(p.newton_iters / n),
+                     json::number(p.events / n));
+  }
+  j += "}, ";
   j += fmt::format("\"peak_rss_kib_before\": {}, ", json::integer(r.rss_before_kib));
   j += fmt::format("\"peak_rss_kib\": {}, ", json::integer(r.rss_after_kib));
   j += "\"steps_detail\": [";
@@ -176,6 +192,14 @@ std::string to_table(const Report& r) {
     t += fmt::format("    {:<14}{:9.3f} s {:6.1f} %   {:8.3f} ms/sample\n", s.name, s.seconds,
                      100.0 * ratio(s.seconds, b.wall_s), 1e3 * ratio(s.seconds, static_cast<double>(b.samples)));
   t += fmt::format("    {:<14}{:9.3f} s {:6.1f} %\n", "other", b.wall_s - sum, 100.0 * ratio(b.wall_s - sum, b.wall_s));
+  t += "  CVODE per sample (calls, continued, steps, RHS, Jacobians, LU setups, Newton iterations, mode switches)\n";
+  for (int w = 0; w < 2; ++w) {
+    const plant::PlantStats& p = w == 0 ? b.plant : b.prediction;
+    const double n = static_cast<double>(b.samples);
+    t += fmt::format("    {:<14}{:6.1f} {:6.1f} {:7.1f} {:7.1f} {:5.1f} {:6.1f} {:7.1f} {:5.2f}\n", w ? "free response" : "plant",
+                     p.advance_calls / n, p.continued_calls / n, p.steps / n, p.rhs_evals / n, p.jac_evals / n,
+                     p.lin_setups / n, p.newton_iters / n, p.events / n);
+  }
   t += fmt::format("  peak memory     {:.1f} MiB (ru_maxrss; {:.1f} MiB before the first walk)\n", r.rss_after_kib / 1024.0,
                    r.rss_before_kib / 1024.0);
   t += "  first steps     ";
@@ -230,6 +254,8 @@ int run_bench(const BenchArgs& a) {
     f.status = r.status;
     f.message = r.message;
     f.timing = r.timing;
+    f.plant = r.plant_stats;
+    f.prediction = r.prediction_stats;
     f.steps = std::move(r.steps);
     failed = failed || f.status == "failed";
     rep.cpu_each_s.push_back(f.cpu_s);

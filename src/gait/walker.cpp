@@ -268,6 +268,8 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   if (!begin_swing()) {
     res.t_end_s = st.s.t_s;
     res.cpu_seconds = thread_cpu_seconds() - cpu0;
+    res.plant_stats = real.stats();
+    res.prediction_stats = bp.prediction_stats();
     return res;
   }
   res.trajectory.record(m, st.s, in);
@@ -393,6 +395,8 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   }
   res.t_end_s = st.s.t_s;
   res.cpu_seconds = thread_cpu_seconds() - cpu0;
+  res.plant_stats = real.stats();
+  res.prediction_stats = bp.prediction_stats();
   return res;
 }
 

@@ -19,6 +19,7 @@
 
 #include "gait/gait_spec.hpp"
 #include "gait/initial_posture.hpp"
+#include "plant/plant.hpp"
 #include "plant/recorder.hpp"
 
 namespace biped::gait {
@@ -70,6 +71,8 @@ struct WalkResult {
   std::vector<SampleRecord> samples;
   StageTiming timing;
   double cpu_seconds = 0.0;
+  plant::PlantStats plant_stats;       // CVODE's work: the real plant ...
+  plant::PlantStats prediction_stats;  // ... and the controller's free responses
 };
 
 struct WalkSettings {
