@@ -154,13 +154,13 @@ integrator:
   max_step: 0                   # s, ≥ 0: largest internal step; 0 is no limit
   max_steps_per_call: 20000     # integer ≥ 1: CVODE mxstep per advance()
   max_events_per_call: 200      # integer ≥ 1: contact mode switches per advance() (chattering)
-  jacobian: difference_quotient # difference_quotient (CVODE's, 18 RHS each) | analytic (AD,
-                                # plant/linearize.hpp): the Newton iteration's; results change
-                                # only within the tolerances (README "Speed")
-  continuation: false           # bool: an advance() that starts where the last one ended (same
+  # How CVODE works; each changes results only within the tolerances (README "Speed"):
+  jacobian: analytic            # analytic (AD, plant/linearize.hpp) | difference_quotient
+                                # (CVODE's own, 18 RHS each): the Newton iteration's Jacobian
+  continuation: true            # bool: an advance() that starts where the last one ended (same
                                 # state, modes, input) continues CVODE instead of restarting it
-  linear_solver: sundials_dense # sundials_dense (SUNLinSol_Dense) | eigen_lu (the same pivoted LU
-                                # by Eigen's fixed-size 18 × 18 PartialPivLU; rounding differences)
+  linear_solver: eigen_lu       # eigen_lu (Eigen's fixed-size 18 × 18 PartialPivLU) |
+                                # sundials_dense (SUNLinSol_Dense): the same pivoted LU
 
 # ---- simulation ----------------------------------------------------------------------------
 simulation:
@@ -231,9 +231,9 @@ controller:
     max_step: 0
     max_steps_per_call: 20000
     max_events_per_call: 200
-    jacobian: difference_quotient
-    continuation: false
-    linear_solver: sundials_dense
+    jacobian: analytic
+    continuation: true
+    linear_solver: eigen_lu
 
 # ---- gait (Sect. 2.2, App. B) --------------------------------------------------------------
 # Exactly two of step_length (S), step_time (T), push_off_speed (V_TO) for each leg; the third

@@ -1,5 +1,9 @@
 #pragma once
-// Integrator settings of the plant (CVODE, BDF with a dense direct linear solver).
+// Integrator settings of the plant (CVODE, BDF with a dense direct linear solver). The
+// defaults of jacobian, continuation and linear_solver are the fast ones, measured in README
+// "Speed" (together about half the CPU per controller sample of CVODE's own difference
+// quotients, restarts at every call and SUNLinSol_Dense); each of the three changes the
+// results within the tolerances only, and the old behaviour is a setting away.
 namespace biped::plant {
 
 // The Jacobian ∂F/∂x of the right-hand side that CVODE's Newton iteration uses. It changes
@@ -22,13 +26,13 @@ struct IntegratorSettings {
   double max_step_s = 0.0;            // 0: no limit
   int max_steps_per_call = 20000;     // CVODE mxstep per advance()
   int max_events_per_call = 200;      // mode switches per advance() before giving up (chattering)
-  JacobianMethod jacobian = JacobianMethod::kDifferenceQuotient;
+  JacobianMethod jacobian = JacobianMethod::kAnalytic;
   // An advance() that starts exactly where the previous one ended (same time, state, contact
   // modes and input, no mode switch in between) continues CVODE's integration — its step
   // size, order and history — instead of re-initialising it at order 1 with a tiny first
   // step. Changes the results within the tolerances, not more (README "Speed").
-  bool continuation = false;
-  LinearSolverKind linear_solver = LinearSolverKind::kSundialsDense;
+  bool continuation = true;
+  LinearSolverKind linear_solver = LinearSolverKind::kEigenLu;
 };
 
 }  // namespace biped::plant

@@ -29,7 +29,7 @@ using namespace biped;
 
 struct Fall {
   model::Model m = model::default_model();
-  plant::IntegratorSettings settings;  // rtol 1e-6, atol 1e-8 (the config defaults)
+  plant::IntegratorSettings settings;  // rtol 1e-6, atol 1e-8 (the config defaults); /J/C/L below
   plant::PlantState x0 = plant::make_state(m, model::standing_posture(m, 0.03), knees_flexing());
 
   // thighs +10°/s, shanks −10°/s: the knees flex at 20°/s (passive_drop.yaml's q̇)

@@ -220,6 +220,7 @@ double max_diff(const plant::PlantState& a, const plant::PlantState& b) {
 // allow over 0.3 s of impacts (1e-4: the global error is some 10–100 local tolerances).
 TEST(PlantJacobian, AnalyticIntegratesLikeDifferenceQuotients) {
   plant::IntegratorSettings dq, an;
+  dq.jacobian = plant::JacobianMethod::kDifferenceQuotient;
   an.jacobian = plant::JacobianMethod::kAnalytic;
   const DropRun a = drop(dq, 0.01, 0.3), b = drop(an, 0.01, 0.3);
   EXPECT_GT(a.stats.events, 0);
@@ -233,6 +234,7 @@ TEST(PlantJacobian, AnalyticIntegratesLikeDifferenceQuotients) {
 // at every call within the tolerances, with fewer steps.
 TEST(PlantJacobian, ContinuationAcrossCalls) {
   plant::IntegratorSettings restart, cont;
+  restart.continuation = false;
   cont.continuation = true;
   const DropRun a = drop(restart, 0.002, 0.3), b = drop(cont, 0.002, 0.3);
   EXPECT_EQ(a.stats.continued_calls, 0);
@@ -278,6 +280,7 @@ TEST(PlantJacobian, EigenLuIntegratesLikeSundialsDense) {
       plant::IntegratorSettings a, b;
       a.jacobian = b.jacobian = analytic ? plant::JacobianMethod::kAnalytic : plant::JacobianMethod::kDifferenceQuotient;
       a.continuation = b.continuation = cont;
+      a.linear_solver = plant::LinearSolverKind::kSundialsDense;
       b.linear_solver = plant::LinearSolverKind::kEigenLu;
       const DropRun ra = drop(a, 0.002, 0.3), rb = drop(b, 0.002, 0.3);
       for (int c = 0; c < model::kNumContacts; ++c) EXPECT_EQ(ra.s.contact.mode[c], rb.s.contact.mode[c]);
