@@ -29,9 +29,11 @@ int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* user) {
   return static_cast<Plant*>(user)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
 }
 
+double* matrix_data(SUNMatrix A);  // below
+
 int jac_callback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user, N_Vector, N_Vector,
                  N_Vector) {
-  return static_cast<Plant*>(user)->jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J));
+  return static_cast<Plant*>(user)->jacobian(t, N_VGetArrayPointer(y), matrix_data(J));
 }
 
 int root_callback(realtype t, N_Vector y, realtype* g, void* user) {
@@ -56,6 +58,61 @@ constexpr int kNumRoots = 2 * model::kNumContacts;
 // the solutions differ from SUNLinSol_Dense's by rounding only.
 using Mat18 = Eigen::Matrix<double, kNx, kNx>;
 using Vec18 = Eigen::Matrix<double, kNx, 1>;
+// With the analytic Jacobian the matrix too is Eigen's: a fixed-size 18 × 18 SUNMatrix whose
+// copy and I − γJ are unrolled Eigen expressions instead of SUNDIALS' generic dense loops
+// (SUNMatCopy_Dense, SUNMatScaleAddI_Dense: a tenth of a walk's time once the LU is Eigen's).
+// CVODE's difference-quotient Jacobian needs SUNDIALS' dense matrix, so that keeps it.
+struct EigenMatContent {
+  Mat18 a;
+};
+Mat18& mat_of(SUNMatrix A) { return static_cast<EigenMatContent*>(A->content)->a; }
+SUNMatrix make_eigen_mat(SUNContext ctx);
+SUNMatrix_ID eigen_mat_id(SUNMatrix) { return SUNMATRIX_CUSTOM; }
+SUNMatrix eigen_mat_clone(SUNMatrix A) { return make_eigen_mat(A->sunctx); }
+void eigen_mat_destroy(SUNMatrix A) {
+  if (!A) return;
+  delete static_cast<EigenMatContent*>(A->content);
+  A->content = nullptr;
+  SUNMatFreeEmpty(A);
+}
+int eigen_mat_zero(SUNMatrix A) {
+  mat_of(A).setZero();
+  return 0;
+}
+int eigen_mat_copy(SUNMatrix from, SUNMatrix to) {
+  mat_of(to) = mat_of(from);
+  return 0;
+}
+int eigen_mat_scale_add_identity(realtype c, SUNMatrix A) {  // A = c A + I
+  Mat18& a = mat_of(A);
+  a *= c;
+  a.diagonal().array() += 1.0;
+  return 0;
+}
+int eigen_mat_space(SUNMatrix, long* lrw, long* liw) {
+  *lrw = kNx * kNx;
+  *liw = 0;
+  return 0;
+}
+SUNMatrix make_eigen_mat(SUNContext ctx) {
+  SUNMatrix A = SUNMatNewEmpty(ctx);
+  if (!A) return nullptr;
+  A->ops->getid = eigen_mat_id;
+  A->ops->clone = eigen_mat_clone;
+  A->ops->destroy = eigen_mat_destroy;
+  A->ops->zero = eigen_mat_zero;
+  A->ops->copy = eigen_mat_copy;
+  A->ops->scaleaddi = eigen_mat_scale_add_identity;
+  A->ops->space = eigen_mat_space;
+  A->content = new EigenMatContent;
+  mat_of(A).setZero();
+  return A;
+}
+// The column-major 18 × 18 data of either matrix kind.
+double* matrix_data(SUNMatrix A) {
+  return SUNMatGetID(A) == SUNMATRIX_DENSE ? SUNDenseMatrix_Data(A) : mat_of(A).data();
+}
+
 struct EigenLuContent {
   Eigen::PartialPivLU<Mat18> lu;
   sunindextype last_flag = 0;
@@ -70,7 +127,7 @@ int eigen_lu_initialize(SUNLinearSolver S) {
 }
 int eigen_lu_setup(SUNLinearSolver S, SUNMatrix A) {
   EigenLuContent& c = lu_content(S);
-  c.lu.compute(Eigen::Map<const Mat18>(SUNDenseMatrix_Data(A)));
+  c.lu.compute(Eigen::Map<const Mat18>(matrix_data(A)));
   // a zero pivot: singular (recoverable, as SUNLinSol_Dense reports it)
   const auto d = c.lu.matrixLU().diagonal();
   for (int i = 0; i < kNx; ++i) {
@@ -120,14 +177,15 @@ struct Plant::Sundials {
   SUNLinearSolver LS = nullptr;
   void* cvode = nullptr;
 
-  explicit Sundials(LinearSolverKind kind) {
+  explicit Sundials(const IntegratorSettings& st) {
+    const bool eigen_lu = st.linear_solver == LinearSolverKind::kEigenLu;
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = N_VNew_Serial(kNx, ctx);
     if (!y) throw std::runtime_error("N_VNew_Serial failed");
     N_VConst(0.0, y);
-    A = SUNDenseMatrix(kNx, kNx, ctx);
+    A = eigen_lu && st.jacobian == JacobianMethod::kAnalytic ? make_eigen_mat(ctx) : SUNDenseMatrix(kNx, kNx, ctx);
     if (!A) throw std::runtime_error("SUNDenseMatrix failed");
-    LS = kind == LinearSolverKind::kEigenLu ? make_eigen_lu(ctx) : SUNLinSol_Dense(y, A, ctx);
+    LS = eigen_lu ? make_eigen_lu(ctx) : SUNLinSol_Dense(y, A, ctx);
     if (!LS) throw std::runtime_error("SUNLinSol_Dense failed");
     cvode = CVodeCreate(CV_BDF, ctx);
     if (!cvode) throw std::runtime_error("CVodeCreate failed");
@@ -153,7 +211,7 @@ bool same_input(const model::PlantInput& a, const model::PlantInput& b) {
 }  // namespace
 
 Plant::Plant(const model::Model& model, const IntegratorSettings& settings)
-    : model_(model), settings_(settings), sun_(std::make_unique<Sundials>(settings.linear_solver)) {
+    : model_(model), settings_(settings), sun_(std::make_unique<Sundials>(settings)) {
   void* cv = sun_->cvode;
   check(CVodeInit(cv, rhs_callback, 0.0, sun_->y), "CVodeInit");
   check(CVodeSetUserData(cv, this), "CVodeSetUserData");
