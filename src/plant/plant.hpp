@@ -14,8 +14,11 @@
 // advance(state, input, dt) integrates from state.t_s to state.t_s + dt with the input held
 // (zero-order hold) and updates the state in place. It is called many times per controller
 // sample on copies of the state (the free response y* of the QDMC); the CVODE memory is
-// owned by the Plant object and re-initialised on each call, so a Plant is per thread and
-// per run, while the Model it points to is shared and immutable.
+// owned by the Plant object and re-initialised on each call — unless the call starts
+// exactly where the last one ended (IntegratorSettings::continuation), when CVODE goes on —
+// so a Plant is per thread and per run, while the Model it points to is shared and immutable.
+// CVODE's Jacobian is analytic (state_jacobian, linearize.hpp) or its own difference
+// quotients, its linear solver Eigen's fixed-size LU or SUNLinSol_Dense (settings.hpp).
 #include <memory>
 #include <string>
 
