@@ -3,14 +3,19 @@
 #include "plant/plant.hpp"
 
 #include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_matrix.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "plant/linearize.hpp"
 
 namespace biped::plant {
 
@@ -22,6 +27,13 @@ namespace {
 
 int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* user) {
   return static_cast<Plant*>(user)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+double* matrix_data(SUNMatrix A);  // below
+
+int jac_callback(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user, N_Vector, N_Vector,
+                 N_Vector) {
+  return static_cast<Plant*>(user)->jacobian(t, N_VGetArrayPointer(y), matrix_data(J));
 }
 
 int root_callback(realtype t, N_Vector y, realtype* g, void* user) {
@@ -39,6 +51,122 @@ void check(int flag, const char* fn) {
 
 constexpr int kNumRoots = 2 * model::kNumContacts;
 
+// IntegratorSettings::linear_solver = kEigenLu: a SUNDIALS direct linear solver on the same
+// dense matrix (I − γJ, formed by CVODE) that factors it with Eigen's fixed-size 18 × 18
+// partial-pivoting LU instead of SUNDIALS' generic loops (SUNDlsMat_denseGETRF/GETRS, a
+// third of a walk's instructions). The same algorithm (row pivoting on the largest entry):
+// the solutions differ from SUNLinSol_Dense's by rounding only.
+using Mat18 = Eigen::Matrix<double, kNx, kNx>;
+using Vec18 = Eigen::Matrix<double, kNx, 1>;
+// With the analytic Jacobian the matrix too is Eigen's: a fixed-size 18 × 18 SUNMatrix whose
+// copy and I − γJ are unrolled Eigen expressions instead of SUNDIALS' generic dense loops
+// (SUNMatCopy_Dense, SUNMatScaleAddI_Dense: a tenth of a walk's time once the LU is Eigen's).
+// CVODE's difference-quotient Jacobian needs SUNDIALS' dense matrix, so that keeps it.
+struct EigenMatContent {
+  Mat18 a;
+};
+Mat18& mat_of(SUNMatrix A) { return static_cast<EigenMatContent*>(A->content)->a; }
+SUNMatrix make_eigen_mat(SUNContext ctx);
+SUNMatrix_ID eigen_mat_id(SUNMatrix) { return SUNMATRIX_CUSTOM; }
+SUNMatrix eigen_mat_clone(SUNMatrix A) { return make_eigen_mat(A->sunctx); }
+void eigen_mat_destroy(SUNMatrix A) {
+  if (!A) return;
+  delete static_cast<EigenMatContent*>(A->content);
+  A->content = nullptr;
+  SUNMatFreeEmpty(A);
+}
+int eigen_mat_zero(SUNMatrix A) {
+  mat_of(A).setZero();
+  return 0;
+}
+int eigen_mat_copy(SUNMatrix from, SUNMatrix to) {
+  mat_of(to) = mat_of(from);
+  return 0;
+}
+int eigen_mat_scale_add_identity(realtype c, SUNMatrix A) {  // A = c A + I
+  Mat18& a = mat_of(A);
+  a *= c;
+  a.diagonal().array() += 1.0;
+  return 0;
+}
+int eigen_mat_space(SUNMatrix, long* lrw, long* liw) {
+  *lrw = kNx * kNx;
+  *liw = 0;
+  return 0;
+}
+SUNMatrix make_eigen_mat(SUNContext ctx) {
+  SUNMatrix A = SUNMatNewEmpty(ctx);
+  if (!A) return nullptr;
+  A->ops->getid = eigen_mat_id;
+  A->ops->clone = eigen_mat_clone;
+  A->ops->destroy = eigen_mat_destroy;
+  A->ops->zero = eigen_mat_zero;
+  A->ops->copy = eigen_mat_copy;
+  A->ops->scaleaddi = eigen_mat_scale_add_identity;
+  A->ops->space = eigen_mat_space;
+  A->content = new EigenMatContent;
+  mat_of(A).setZero();
+  return A;
+}
+// The column-major 18 × 18 data of either matrix kind.
+double* matrix_data(SUNMatrix A) {
+  return SUNMatGetID(A) == SUNMATRIX_DENSE ? SUNDenseMatrix_Data(A) : mat_of(A).data();
+}
+
+struct EigenLuContent {
+  Eigen::PartialPivLU<Mat18> lu;
+  sunindextype last_flag = 0;
+};
+EigenLuContent& lu_content(SUNLinearSolver S) { return *static_cast<EigenLuContent*>(S->content); }
+
+SUNLinearSolver_Type eigen_lu_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID eigen_lu_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int eigen_lu_initialize(SUNLinearSolver S) {
+  lu_content(S).last_flag = 0;
+  return SUNLS_SUCCESS;
+}
+int eigen_lu_setup(SUNLinearSolver S, SUNMatrix A) {
+  EigenLuContent& c = lu_content(S);
+  c.lu.compute(Eigen::Map<const Mat18>(matrix_data(A)));
+  // a zero pivot: singular (recoverable, as SUNLinSol_Dense reports it)
+  const auto d = c.lu.matrixLU().diagonal();
+  for (int i = 0; i < kNx; ++i) {
+    if (d[i] == 0.0 || !std::isfinite(d[i])) {
+      c.last_flag = i + 1;
+      return SUNLS_LUFACT_FAIL;
+    }
+  }
+  c.last_flag = 0;
+  return SUNLS_SUCCESS;
+}
+int eigen_lu_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+  Eigen::Map<Vec18>(N_VGetArrayPointer(x)) = lu_content(S).lu.solve(Eigen::Map<const Vec18>(N_VGetArrayPointer(b)));
+  lu_content(S).last_flag = 0;
+  return SUNLS_SUCCESS;
+}
+sunindextype eigen_lu_last_flag(SUNLinearSolver S) { return lu_content(S).last_flag; }
+int eigen_lu_free(SUNLinearSolver S) {
+  if (!S) return SUNLS_SUCCESS;
+  delete static_cast<EigenLuContent*>(S->content);
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+
+SUNLinearSolver make_eigen_lu(SUNContext ctx) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S) return nullptr;
+  S->ops->gettype = eigen_lu_type;
+  S->ops->getid = eigen_lu_id;
+  S->ops->initialize = eigen_lu_initialize;
+  S->ops->setup = eigen_lu_setup;
+  S->ops->solve = eigen_lu_solve;
+  S->ops->lastflag = eigen_lu_last_flag;
+  S->ops->free = eigen_lu_free;
+  S->content = new EigenLuContent;
+  return S;
+}
+
 }  // namespace
 
 // RAII owner of every SUNDIALS handle of one plant.
@@ -49,14 +177,15 @@ struct Plant::Sundials {
   SUNLinearSolver LS = nullptr;
   void* cvode = nullptr;
 
-  Sundials() {
+  explicit Sundials(const IntegratorSettings& st) {
+    const bool eigen_lu = st.linear_solver == LinearSolverKind::kEigenLu;
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = N_VNew_Serial(kNx, ctx);
     if (!y) throw std::runtime_error("N_VNew_Serial failed");
     N_VConst(0.0, y);
-    A = SUNDenseMatrix(kNx, kNx, ctx);
+    A = eigen_lu && st.jacobian == JacobianMethod::kAnalytic ? make_eigen_mat(ctx) : SUNDenseMatrix(kNx, kNx, ctx);
     if (!A) throw std::runtime_error("SUNDenseMatrix failed");
-    LS = SUNLinSol_Dense(y, A, ctx);
+    LS = eigen_lu ? make_eigen_lu(ctx) : SUNLinSol_Dense(y, A, ctx);
     if (!LS) throw std::runtime_error("SUNLinSol_Dense failed");
     cvode = CVodeCreate(CV_BDF, ctx);
     if (!cvode) throw std::runtime_error("CVodeCreate failed");
@@ -72,14 +201,24 @@ struct Plant::Sundials {
   Sundials& operator=(const Sundials&) = delete;
 };
 
+namespace {
+bool same_contact(const model::ContactState& a, const model::ContactState& b) {
+  return a.mode == b.mode && a.anchor_x == b.anchor_x && a.anchor_y == b.anchor_y;
+}
+bool same_input(const model::PlantInput& a, const model::PlantInput& b) {
+  return a.torque_Nm == b.torque_Nm && a.stance == b.stance;
+}
+}  // namespace
+
 Plant::Plant(const model::Model& model, const IntegratorSettings& settings)
-    : model_(model), settings_(settings), sun_(std::make_unique<Sundials>()) {
+    : model_(model), settings_(settings), sun_(std::make_unique<Sundials>(settings)) {
   void* cv = sun_->cvode;
   check(CVodeInit(cv, rhs_callback, 0.0, sun_->y), "CVodeInit");
   check(CVodeSetUserData(cv, this), "CVodeSetUserData");
   check(CVodeSetErrHandlerFn(cv, error_callback, this), "CVodeSetErrHandlerFn");
   check(CVodeSStolerances(cv, settings_.relative_tolerance, settings_.absolute_tolerance), "CVodeSStolerances");
   check(CVodeSetLinearSolver(cv, sun_->LS, sun_->A), "CVodeSetLinearSolver");
+  if (settings_.jacobian == JacobianMethod::kAnalytic) check(CVodeSetJacFn(cv, jac_callback), "CVodeSetJacFn");
   check(CVodeSetMaxNumSteps(cv, settings_.max_steps_per_call), "CVodeSetMaxNumSteps");
   if (settings_.max_step_s > 0.0) check(CVodeSetMaxStep(cv, settings_.max_step_s), "CVodeSetMaxStep");
   check(CVodeRootInit(cv, kNumRoots, root_callback), "CVodeRootInit");
@@ -98,6 +237,21 @@ int Plant::rhs(double /*t*/, const double* x, double* xdot) {
     xdot[kNq + i] = qdd[i];
   }
   return 0;
+}
+
+int Plant::jacobian(double /*t*/, const double* x, double* J) {
+  const Eigen::Map<const Eigen::Matrix<double, kNx, 1>> xv(x);
+  Eigen::Map<Eigen::Matrix<double, kNx, kNx>> A(J);  // SUNDIALS dense: column-major, kNx × kNx
+  Eigen::Matrix<double, kNx, kNx> a;
+  state_jacobian(model_, xv, contact_, *input_, a);
+  if (!a.allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
+  A = a;
+  return 0;
+}
+
+void Plant::bind(const model::ContactState& contact, const model::PlantInput& input) {
+  contact_ = contact;
+  input_ = &input;
 }
 
 namespace {
@@ -165,16 +319,26 @@ AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, 
     state.contact = contact_;
     return res;
   };
+  // CVODE's counters run from the last CVodeReInit: subtract what an earlier call that this
+  // one continues (IntegratorSettings::continuation) has already counted
+  // CVODE's counters run from the last CVodeReInit: what an earlier call that this one
+  // continues (IntegratorSettings::continuation) has counted is subtracted
   auto collect = [&]() {
-    long nst = 0, nfe = 0, nje = 0;
-    CVodeGetNumSteps(cv, &nst);
-    CVodeGetNumRhsEvals(cv, &nfe);
-    CVodeGetNumJacEvals(cv, &nje);
+    PlantStats now;
+    CVodeGetNumSteps(cv, &now.steps);
+    CVodeGetNumRhsEvals(cv, &now.rhs_evals);
+    CVodeGetNumJacEvals(cv, &now.jac_evals);
+    CVodeGetNumLinSolvSetups(cv, &now.lin_setups);
+    CVodeGetNumNonlinSolvIters(cv, &now.newton_iters);
+    const long nst = now.steps - counted_.steps;
     res.steps += static_cast<int>(nst);
-    res.rhs_evals += static_cast<int>(nfe);
+    res.rhs_evals += static_cast<int>(now.rhs_evals - counted_.rhs_evals);
     stats_.steps += nst;
-    stats_.rhs_evals += nfe;
-    stats_.jac_evals += nje;
+    stats_.rhs_evals += now.rhs_evals - counted_.rhs_evals;
+    stats_.jac_evals += now.jac_evals - counted_.jac_evals;
+    stats_.lin_setups += now.lin_setups - counted_.lin_setups;
+    stats_.newton_iters += now.newton_iters - counted_.newton_iters;
+    counted_ = now;
   };
   auto restart = [&](double t0) -> bool {
     int dirs[kNumRoots];
@@ -182,13 +346,25 @@ AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, 
       dirs[2 * c] = (contact_.mode[c] == ContactMode::kAir) ? -1 : +1;
       dirs[2 * c + 1] = -1;
     }
+    counted_ = {};
     return CVodeReInit(cv, t0, sun_->y) >= 0 && CVodeSetRootDirection(cv, dirs) >= 0 &&
            CVodeSetStopTime(cv, t_end) >= 0;
   };
 
   if (!(dt_s > 0.0)) return res;
   last_error_.clear();
-  if (!restart(t)) return fail("CVodeReInit failed: " + last_error_);
+  // continuation: this call starts exactly where the last one ended without an event, with
+  // the same modes and input, so CVODE's history (step size, order) is still this trajectory's
+  const bool resume = settings_.continuation && resume_.valid && resume_.t_s == state.t_s &&
+                      resume_.x == state.x && same_contact(resume_.contact, state.contact) &&
+                      same_input(resume_.input, input);
+  resume_.valid = false;
+  if (resume) {
+    ++stats_.continued_calls;
+    if (CVodeSetStopTime(cv, t_end) < 0) return fail("CVodeSetStopTime failed: " + last_error_);
+  } else if (!restart(t)) {
+    return fail("CVodeReInit failed: " + last_error_);
+  }
 
   int rootsfound[kNumRoots];
   while (true) {
@@ -258,6 +434,13 @@ AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, 
   for (int i = 0; i < kNx; ++i) state.x[i] = y[i];
   state.t_s = t_end;
   state.contact = contact_;
+  if (settings_.continuation && res.events == 0) {
+    resume_.valid = true;
+    resume_.t_s = state.t_s;
+    resume_.x = state.x;
+    resume_.contact = state.contact;
+    resume_.input = input;
+  }
   return res;
 }
 

@@ -14,8 +14,11 @@
 // advance(state, input, dt) integrates from state.t_s to state.t_s + dt with the input held
 // (zero-order hold) and updates the state in place. It is called many times per controller
 // sample on copies of the state (the free response y* of the QDMC); the CVODE memory is
-// owned by the Plant object and re-initialised on each call, so a Plant is per thread and
-// per run, while the Model it points to is shared and immutable.
+// owned by the Plant object and re-initialised on each call — unless the call starts
+// exactly where the last one ended (IntegratorSettings::continuation), when CVODE goes on —
+// so a Plant is per thread and per run, while the Model it points to is shared and immutable.
+// CVODE's Jacobian is analytic (state_jacobian, linearize.hpp) or its own difference
+// quotients, its linear solver Eigen's fixed-size LU or SUNLinSol_Dense (settings.hpp).
 #include <memory>
 #include <string>
 
@@ -41,7 +44,10 @@ struct PlantStats {
   long steps = 0;
   long rhs_evals = 0;
   long jac_evals = 0;
+  long lin_setups = 0;     // CVODE linear-solver setups (I − γJ formed and LU-factored)
+  long newton_iters = 0;   // CVODE nonlinear (Newton) iterations
   long events = 0;
+  long continued_calls = 0;  // advance() calls that continued the previous one (no CVodeReInit)
 };
 
 class Plant {
@@ -65,6 +71,11 @@ class Plant {
   // Internal: called by the CVODE callbacks.
   int rhs(double t, const double* x, double* xdot);
   int roots(double t, const double* x, double* g);
+  // ∂(rhs)/∂x into J (column-major kNx × kNx) with IntegratorSettings::jacobian = kAnalytic.
+  int jacobian(double t, const double* x, double* J);
+  // Sets the contact state and input that rhs() and jacobian() read (advance() sets them
+  // itself; for tests of the callbacks). `input` must outlive the calls.
+  void bind(const model::ContactState& contact, const model::PlantInput& input);
   void set_error(const std::string& msg) { last_error_ = msg; }
 
  private:
@@ -77,6 +88,15 @@ class Plant {
   model::ContactState contact_;
   std::string last_error_;
   PlantStats stats_;
+  PlantStats counted_;  // CVODE's counters already added to stats_ since the last CVodeReInit
+  // where the last advance() ended (IntegratorSettings::continuation)
+  struct Resume {
+    bool valid = false;
+    double t_s = 0.0;
+    StateVector x;
+    model::ContactState contact;
+    model::PlantInput input;
+  } resume_;
 };
 
 // Quantities at a state that the recorder stores: contact forces, passive joint moments.

@@ -1,6 +1,24 @@
 #pragma once
-// Integrator settings of the plant (CVODE, BDF with a dense direct linear solver).
+// Integrator settings of the plant (CVODE, BDF with a dense direct linear solver). The
+// defaults of jacobian, continuation and linear_solver are the fast ones, measured in README
+// "Speed" (together about half the CPU per controller sample of CVODE's own difference
+// quotients, restarts at every call and SUNLinSol_Dense); each of the three changes the
+// results within the tolerances only, and the old behaviour is a setting away.
 namespace biped::plant {
+
+// The Jacobian ∂F/∂x of the right-hand side that CVODE's Newton iteration uses. It changes
+// only how fast the Newton iteration converges, not what it converges to: the two differ in
+// the results by the integrator's tolerance, not more (README "Speed").
+enum class JacobianMethod {
+  kDifferenceQuotient,  // CVODE's own dense difference quotients (18 RHS evaluations each)
+  kAnalytic,            // plant::state_jacobian (linearize.hpp): forward-mode AD, exact
+};
+
+// The dense linear solver of the Newton iteration's 18 × 18 systems (I − γJ) δ = r.
+enum class LinearSolverKind {
+  kSundialsDense,  // SUNLinSol_Dense: SUNDIALS' LU with partial pivoting
+  kEigenLu,        // the same LU by Eigen's fixed-size PartialPivLU (rounding-level differences)
+};
 
 struct IntegratorSettings {
   double relative_tolerance = 1e-6;
@@ -8,6 +26,13 @@ struct IntegratorSettings {
   double max_step_s = 0.0;            // 0: no limit
   int max_steps_per_call = 20000;     // CVODE mxstep per advance()
   int max_events_per_call = 200;      // mode switches per advance() before giving up (chattering)
+  JacobianMethod jacobian = JacobianMethod::kAnalytic;
+  // An advance() that starts exactly where the previous one ended (same time, state, contact
+  // modes and input, no mode switch in between) continues CVODE's integration — its step
+  // size, order and history — instead of re-initialising it at order 1 with a tiny first
+  // step. Changes the results within the tolerances, not more (README "Speed").
+  bool continuation = true;
+  LinearSolverKind linear_solver = LinearSolverKind::kEigenLu;
 };
 
 }  // namespace biped::plant
