@@ -5,8 +5,9 @@
 #
 #   build/biped simulate configs/basic_gait.yaml --json
 #
-# Status (see README "Walking"): from this start the controller takes four steps, the first
-# three within 1 % of the commanded step length, then falls (scripts/walk_robustness.py).
+# Status (see README "Walking"): from this start the controller lands four steps, the first
+# three within 2 % of the commanded step length, the fourth 8 % short, then falls
+# (scripts/walk_robustness.py).
 controller:
   type: qdmc
   sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)

@@ -9,7 +9,7 @@
 #    from scratch on 2 cores; 3. the default run: the passive drop (configs/passive_drop.yaml)
 #    written to output/passive_drop.h5, its summary printed (well under a second); 4. the
 #    paper's basic gait (configs/basic_gait.yaml) by the QDMC walker into
-#    output/basic_gait.h5 (about a second; README "Walking": today the biped takes four steps
+#    output/basic_gait.h5 (about a second; README "Walking": today the biped lands four steps
 #    and falls), and its figures by scripts/plot_gait.py into output/.
 # Exit code: 1 if the build fails or a run fails numerically, 2 on bad input; a walk that
 # ends with status "fell" is a result (printed), not a failure of this script.
