@@ -219,11 +219,19 @@ controller:
                              # nonlinear model (Gauss-Newton; control/successive_qdmc.hpp)
   drop_limits_when_infeasible: false   # a QP the output limits make infeasible is solved again
                              # without them (false: the paper's scheme, inputs held)
+  swing_foot_predicted_in_air: false   # not in the paper: the swing phase's free response lets the
+                             # swing foot pass through the ground, as its linearization (foot in
+                             # the air) does (false: it lands, as in the plant)
   replan_swing: false        # re-run App. B at every swing sample (the swing's end follows the body)
   clearance:                 # swing-foot clearance limit (not in Table C2)
     height: 0.01             # m: heel and ball at least this high ...
     start_fraction: 0.15     # ... from this fraction of the planned swing ...
     active_fraction: 0.6     # ... to this fraction
+    until_shank_vertical: false  # not in the paper: the window lasts at least until the swing shank
+                             # passes the vertical (the foot's lowest point; at its present rate)
+    ground: ~                # m: not in the paper: after that window, to the horizon's last sample but
+                             # one, heel and ball at least this high (~0: the plan may not put the
+                             # foot through the ground); ~: off
   prediction:                # the free response y*'s integrator (as integrator above)
     relative_tolerance: 1.0e-06
     absolute_tolerance: 1.0e-08

@@ -204,6 +204,9 @@ void visit(V& v, gait::ControllerSpec& c) {
           "QPs per sample: 1 the paper's; n > 1 refines the plan against the nonlinear model (Gauss-Newton)");
   v.field("drop_limits_when_infeasible", c.drop_limits_when_infeasible,
           "a QP the output limits make infeasible is solved again without them (else the inputs are held)");
+  v.field("swing_foot_predicted_in_air", c.swing_foot_predicted_in_air,
+          "not in the paper: in the swing phase the free response lets the swing foot pass through the ground, "
+          "as the linearization (swing foot in the air) does");
   v.field("replan_swing", c.replan_swing_every_sample,
           "re-run App. B at every swing sample from the current CoM state (the swing's end follows the body)");
   v.section_fn("clearance", "swing-foot clearance limit (not in Table C2; gait_spec.hpp)", [&](auto& v) {
@@ -212,6 +215,12 @@ void visit(V& v, gait::ControllerSpec& c) {
             "from this fraction of the planned swing ...");
     v.field("active_fraction", c.clearance_active_fraction, Unit::kNone, Range::between(0, 1),
             "... to this fraction of the planned swing");
+    v.field("until_shank_vertical", c.clearance_until_shank_vertical,
+            "not in the paper: the window lasts at least until the swing shank passes the vertical (the foot's "
+            "lowest point), estimated at its present rate");
+    v.optional_number("ground", c.clearance_ground_m, Unit::kM, Range::between(-0.05, 0.05),
+                      "not in the paper: after that window, to the horizon's last sample but one, heel and ball at "
+                      "least this high (m, ~0: the ground; the plan may not put the foot through it); ~: off");
   });
   v.section("prediction", c.prediction, "integrator of the free response y*");
 }

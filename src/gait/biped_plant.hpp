@@ -38,6 +38,10 @@ class BipedPlant : public control::ControlledPlant {
   // heel: push-off is the back foot pivoting on its ball, and a heel frozen in stick would
   // make the linear model's ankle push the body backwards (the flat-foot ankle strategy).
   void set_linearize_as_air(const std::array<bool, model::kNumContacts>& mask) { as_air_ = mask; }
+  // Contact points that the PREDICTION (free and nonlinear step responses) lets pass through
+  // the ground while they are in the air (plant::Plant::set_no_touch_down): the swing foot,
+  // so that the free response agrees with the linearization, which has it in the air.
+  void set_predict_in_air(const std::array<bool, model::kNumContacts>& mask) { plant_.set_no_touch_down(mask); }
 
   void linearize(const State& s, const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::MatrixXd> A_c,
                  Eigen::Ref<Eigen::MatrixXd> B_c, Eigen::Ref<Eigen::MatrixXd> C) override;

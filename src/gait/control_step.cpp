@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "control/successive_qdmc.hpp"
 #include "gait/walker.hpp"
@@ -105,6 +106,7 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   for (std::size_t i = 0; i < act.size(); ++i) I.obj.move_suppression[static_cast<int>(i)] = p.move_suppression[act[i]];
   I.plant.set_outputs(I.padded, p.stance);
   I.plant.set_linearize_as_air(p.linearize_as_air);
+  I.plant.set_predict_in_air(p.predict_in_air);
   I.qdmc.set_min_horizon(p.min_horizon);
   I.qdmc.set_step_response_method(p.step_response, I.spec.step_response_delta_Nm);
   const control::SampleResult sr = I.qdmc.step(state, u, I.obj, I.spec.sample_time_s, p.horizon);
@@ -125,6 +127,16 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
     for (int r = 0; r < n; ++r)
       std::fprintf(stderr, " y%d=%.4f ref=%.2f free1=%.4f pred1=%.4f free_end=%.2f pred_end=%.2f;", r, y[r], p.objectives[r].reference,
                    yfree(r, 0), pred(r, 0), yfree(r, yfree.cols() - 1), pred(r, pred.cols() - 1));
+    if (std::string(std::getenv("BIPED_DEBUG")) == "2") {
+      // the whole plan: each output's predicted trajectory y* + AΔu over the horizon
+      for (int r = 0; r < n; ++r) {
+        std::fprintf(stderr, " PRED%d:", r);
+        for (int k = 0; k < pred.cols(); ++k) std::fprintf(stderr, "%s%.4f", k ? "," : "", pred(r, k));
+        std::fprintf(stderr, "; FREE%d:", r);
+        for (int k = 0; k < yfree.cols(); ++k) std::fprintf(stderr, "%s%.4f", k ? "," : "", yfree(r, k));
+        std::fprintf(stderr, ";");
+      }
+    }
     std::fprintf(stderr, " u=");
     for (int i = 0; i < u.size(); ++i) std::fprintf(stderr, "%.0f ", I.qdmc.u_next()[i]);
     if (sr.status != control::SampleStatus::Ok) {

@@ -178,6 +178,21 @@ struct ControllerSpec {
   double clearance_m = 0.01;
   double clearance_start_fraction = 0.15;
   double clearance_active_fraction = 0.6;
+  // Not in the paper: after the clearance window, up to the horizon's last sample but one,
+  // heel and ball at least this high (m; about 0: the ground). The linearized plan knows no
+  // ground (the swing foot is linearized in the air), and without it plans the foot through
+  // the ground once the window ends (README "Walking"); the plant then lands it there. The
+  // end point is left free: heel contact. nullopt: off.
+  std::optional<double> clearance_ground_m;
+  // Not in the paper: the clearance window lasts at least until the swing shank passes the
+  // vertical (estimated at its present rate; never the horizon's last sample): the swing
+  // foot's lowest point on its arc, which a fixed fraction of a short planned swing misses.
+  bool clearance_until_shank_vertical = false;
+  // Not in the paper: in the swing phase the prediction (free response y*) lets the swing
+  // foot pass through the ground, as the linearization (swing foot in the air) does. With
+  // the torques held the free response lands the foot within the horizon from early in the
+  // swing on, and y* + AΔu then adds in-air corrections to a landed foot (README "Walking").
+  bool swing_foot_predicted_in_air = false;
   int move_blocks = 0;  // 0: no blocking; else moves grouped into this many blocks per input
   plant::IntegratorSettings prediction;  // the free response's integrator
 };

@@ -186,7 +186,12 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     }
   }
   // The outputs of the optional objectives beyond Table C2 (gait_spec.hpp).
-  OutputSpec swing_ankle_spec, stance_foot_spec, back_knee_spec, front_foot_spec;
+  OutputSpec swing_ankle_spec, stance_foot_spec, back_knee_spec, front_foot_spec, swing_heel_spec, swing_ball_spec;
+  OutputSpec swing_shank_spec, swing_shank_rate_spec;
+  parse_output_name("swing_shank_angle", swing_shank_spec);
+  parse_output_name("swing_shank_rate", swing_shank_rate_spec);
+  parse_output_name("swing_heel_height", swing_heel_spec);
+  parse_output_name("swing_ball_height", swing_ball_spec);
   parse_output_name("swing_ankle_dorsiflexion", swing_ankle_spec);
   parse_output_name("front_foot_angle", front_foot_spec);
   parse_output_name("stance_foot_angle", stance_foot_spec);
@@ -240,6 +245,14 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
         p.objectives.back().ramp_time_s = left_s;
       }
     }
+    // samples until the swing shank passes the vertical, at its present rate (0: not asked,
+    // past it, or not swinging forward): the swing foot's lowest point on its arc
+    int shank_vertical_in = 0;
+    if (phase == Phase::kSwing && ctrl.clearance_until_shank_vertical) {
+      const double phi = BipedPlant::output_value(m, resolve(swing_shank_spec, roles), st.s);
+      const double rate = BipedPlant::output_value(m, resolve(swing_shank_rate_spec, roles), st.s);
+      if (phi < 0.0 && rate > 0.0) shank_vertical_in = static_cast<int>(std::ceil(-phi / rate / dt)) + 1;
+    }
     for (const OutputLimit& l : ps.limits) {
       const ResolvedOutput r = resolve(l.output, roles);
       if (r.quantity == Quantity::kNormalForce && st.s.contact.mode[r.index] == ContactMode::kAir) continue;
@@ -255,14 +268,34 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       so.y_min = l.min;
       so.y_max = l.max;
       if (l.active_fraction < 1.0 || l.start_fraction > 0.0) {
-        const int until = static_cast<int>(std::floor(l.active_fraction * planned_samples)) - samples_in_phase;
+        int until = static_cast<int>(std::floor(l.active_fraction * planned_samples)) - samples_in_phase;
         const int from = static_cast<int>(std::ceil(l.start_fraction * planned_samples)) - samples_in_phase;
+        if (phase == Phase::kSwing && r.quantity == Quantity::kPointHeight && shank_vertical_in > 0)
+          until = std::max(until, std::min(shank_vertical_in, p.horizon - 1));
         if (until <= 0 || until < from) continue;  // outside its window for the whole horizon
         so.limit_samples = until;
         so.limit_from = std::max(1, from);
       }
       p.outputs.push_back(r);
       p.objectives.push_back(so);
+    }
+    if (phase == Phase::kSwing && ctrl.clearance_ground_m) {
+      // the ground after the clearance window, to the horizon's last sample but one
+      int from = 1;
+      if (ctrl.clearance_m > 0.0)
+        from = std::max(1, static_cast<int>(std::floor(ctrl.clearance_active_fraction * planned_samples)) -
+                               samples_in_phase + 1);
+      const int until = p.horizon - 1;
+      if (until >= from)
+        for (const OutputSpec& spec : {swing_heel_spec, swing_ball_spec}) {
+          SampleObjective so;
+          so.weight = 0.0;
+          so.y_min = *ctrl.clearance_ground_m;
+          so.limit_samples = until;
+          so.limit_from = from;
+          p.outputs.push_back(resolve(spec, roles));
+          p.objectives.push_back(so);
+        }
     }
     if (ctrl.stance_force_limits && (phase == Phase::kSwing || ctrl.push_off_force_limits)) {
       auto add_force = [&](int point) {
@@ -307,6 +340,11 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     build_problem(prob);
     prob.stance = stance_flags();
     prob.linearize_as_air = {};
+    prob.predict_in_air = {};
+    if (phase == Phase::kSwing && ctrl.swing_foot_predicted_in_air) {
+      prob.predict_in_air[model::heel_of(swing)] = true;
+      prob.predict_in_air[model::ball_of(swing)] = true;
+    }
     prob.move_suppression = move_suppression_of(ctrl, phase != Phase::kSwing, stance);
     if (phase != Phase::kSwing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
     prob.step_response = phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response;

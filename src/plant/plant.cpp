@@ -132,7 +132,7 @@ int Plant::roots(double /*t*/, const double* x, double* g) {
   const auto k = model::kinematics<double>(model_.body, q);
   for (int c = 0; c < model::kNumContacts; ++c) {
     const PointState ps = point_state(model_, k, qd, contact_, c);
-    g[2 * c] = ps.f.gap;
+    g[2 * c] = (no_touch_down_[c] && contact_.mode[c] == ContactMode::kAir) ? 1.0 : ps.f.gap;
     switch (contact_.mode[c]) {
       case ContactMode::kAir: g[2 * c + 1] = 1.0; break;
       case ContactMode::kStick:

@@ -60,6 +60,10 @@ class Plant {
 
   const std::string& last_error() const { return last_error_; }
   const PlantStats& stats() const { return stats_; }
+  // Contact points that cannot touch down: while in the air they pass through the ground
+  // (no gap root, no force). Off (all false) for a plant that models the world; used for a
+  // prediction consistent with a linearization that has those points in the air.
+  void set_no_touch_down(const std::array<bool, model::kNumContacts>& mask) { no_touch_down_ = mask; }
   const model::Model& model() const { return model_; }
 
   // Internal: called by the CVODE callbacks.
@@ -75,6 +79,7 @@ class Plant {
   // what the callbacks read during one advance()
   const model::PlantInput* input_ = nullptr;
   model::ContactState contact_;
+  std::array<bool, model::kNumContacts> no_touch_down_{};
   std::string last_error_;
   PlantStats stats_;
 };

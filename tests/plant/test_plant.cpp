@@ -245,3 +245,28 @@ TEST(PlantFriction, SlideToStickWhereVelocityCrossesZero) {
   }
   EXPECT_EQ(sticks, 4);
 }
+
+// set_no_touch_down: points in the air pass through the ground (no touch-down, no force);
+// without it the same drop lands. The prediction's swing foot (controller option
+// swing_foot_predicted_in_air) relies on it.
+TEST(PlantNoTouchDown, MaskedPointsPassThroughTheGround) {
+  const model::VecQd q0 = model::standing_posture(model::default_model(), 0.01);
+  const model::Model m = stiff_model(0.0, 0.5, q0);
+  const model::PlantInput in;
+  for (const bool masked : {false, true}) {
+    plant::Plant p(m, plant::IntegratorSettings{});
+    if (masked) p.set_no_touch_down({true, true, true, true});
+    plant::PlantState s = plant::make_state(m, q0, model::VecQd::Zero());
+    plant::EventBuffer ev;
+    for (int k = 0; k < 20; ++k) ASSERT_EQ(p.advance(s, in, 0.01, &ev).status, plant::AdvanceStatus::kOk);
+    const double heel_y = model::contact_point_position(m, s.x.head<kNq>(), model::kHeelR).y();
+    if (masked) {
+      EXPECT_EQ(ev.count, 0);
+      for (int c = 0; c < model::kNumContacts; ++c) EXPECT_EQ(s.contact.mode[c], model::ContactMode::kAir) << c;
+      EXPECT_LT(heel_y, -0.05);  // 0.2 s of free fall from 1 cm: ~0.19 m down
+    } else {
+      EXPECT_GT(ev.count, 0);
+      EXPECT_GT(heel_y, -0.01);
+    }
+  }
+}
