@@ -224,6 +224,8 @@ controller:
   step_response_delta: 10    # N m
   iterations: 1              # QPs per sample: 1 the paper's; n > 1 refines the plan against the
                              # nonlinear model (Gauss-Newton; control/successive_qdmc.hpp)
+  free_response_refresh: 1   # not in the paper: 1 integrates y* at every sample; n > 1: up to
+                             # n - 1 samples in a row shift the last prediction (README "Performance")
   drop_limits_when_infeasible: false   # a QP the output limits make infeasible is solved again
                              # without them (false: the paper's scheme, inputs held)
   swing_foot_predicted_in_air: false   # not in the paper: the swing phase's free response lets the

@@ -202,6 +202,9 @@ void visit(V& v, gait::ControllerSpec& c) {
           "input step of the nonlinear step responses (N m)");
   v.field("iterations", c.iterations, Range::between(1, 20),
           "QPs per sample: 1 the paper's; n > 1 refines the plan against the nonlinear model (Gauss-Newton)");
+  v.field("free_response_refresh", c.free_response_refresh, Range::between(1, 100),
+          "not in the paper: 1 integrates the free response y* at every sample; n > 1 lets up to n - 1 "
+          "samples in a row shift the last prediction (DMC's update) while the outputs stay the same");
   v.field("drop_limits_when_infeasible", c.drop_limits_when_infeasible,
           "a QP the output limits make infeasible is solved again without them (else the inputs are held)");
   v.field("swing_foot_predicted_in_air", c.swing_foot_predicted_in_air,

@@ -51,6 +51,10 @@ SuccessiveQdmc::SuccessiveQdmc(ControlledPlant& plant, int P_max, QdmcSettings s
   u_plan_.setZero(nu);
   y_plan_.setZero(ny, P_max);
   y_used_.setZero(ny, P_max);
+  y_hat_.setZero(ny, P_max);
+  u_applied_.setZero(nu);
+  du_applied_.setZero(nu);
+  y_now_.setZero(ny);
 }
 
 SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
@@ -95,8 +99,22 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   const auto t2 = Clock::now();
   res.times.step_response_s = seconds(t1, t2);
 
-  // 3. free response y*: the nonlinear plant on a copy of the state, inputs held at u(k−1)
-  const int done = run_open_loop(state, Pe, dt_s, y_free_, [&](int) { return u_prev; });
+  // 3. free response y*: the nonlinear plant on a copy of the state, inputs held at u(k−1);
+  // or, with set_free_response_refresh, the last prediction shifted and corrected
+  const bool reuse = refresh_ > 1 && linearized && iterations_ == 1 && outputs_unchanged_ && have_y_hat_ &&
+                     reused_in_a_row_ < refresh_ - 1 && Pe <= y_hat_cols_ - 1 &&
+                     (u_prev.array() == u_applied_.array()).all();
+  have_y_hat_ = false;
+  if (reuse) {
+    plant_.outputs(state, y_now_);
+    y_now_ -= y_hat_.col(0);  // the output error of the last prediction, now
+    for (int j = 0; j < Pe; ++j) y_free_.col(j) = y_hat_.col(j + 1) + y_now_;
+    ++reused_in_a_row_;
+    res.free_response_reused = true;
+  } else {
+    reused_in_a_row_ = 0;
+  }
+  const int done = reuse ? Pe : run_open_loop(state, Pe, dt_s, y_free_, [&](int) { return u_prev; });
   if (done < Pe) {
     std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
                   "SuccessiveQdmc::step: free response failed at sample %d of %d: %.100s", done + 1, Pe,
@@ -176,6 +194,17 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   res.times.matrices_s = res.qdmc.matrices_s;
   res.times.qp_s = res.qdmc.qp_s;
   P_eff_ = Pe;
+  if (refresh_ > 1 && linearized && res.qdmc.status == QpStatus::Solved) {
+    // ŷ(k+j | k) = y*(k+j) + S_j Δu(k): what the next sample's reuse starts from
+    du_applied_ = u_next_ - u_prev;
+    for (int j = 0; j < Pe; ++j) {
+      y_hat_.col(j) = y_free_.col(j);
+      y_hat_.col(j).noalias() += S_.middleCols(j * nu, nu) * du_applied_;
+    }
+    y_hat_cols_ = Pe;
+    u_applied_ = u_next_;
+    have_y_hat_ = true;
+  }
   if (res.qdmc.status == QpStatus::Solved) {
     res.status = SampleStatus::Ok;
   } else {

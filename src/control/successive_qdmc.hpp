@@ -58,6 +58,7 @@ struct SampleResult {
   SampleTimes times;
   int free_response_samples = 0;  // samples of y* computed (< P_eff when advance failed)
   bool limits_dropped = false;    // the QP was infeasible and was solved again without output limits
+  bool free_response_reused = false;  // y* from the previous prediction (set_free_response_refresh)
 };
 
 // How the step responses S_i are obtained (step 2).
@@ -95,6 +96,21 @@ class SuccessiveQdmc {
   // (SampleResult::limits_dropped). Off: the paper's scheme, inputs held.
   void set_drop_limits_when_infeasible(bool on) { drop_limits_ = on; }
   int last_iterations() const { return last_iterations_; }
+  // Free-response reuse (not in the paper; issue 7's first approximation; refresh 1, the
+  // default, integrates at every sample). With refresh N > 1 a sample may take its free
+  // response from the previous sample's prediction instead of integrating the plant:
+  //   y*(k+j) = ŷ(k+j | k−1) + [y(k) − ŷ(k | k−1)],   j = 1..P_eff,
+  //   ŷ(k+j | k−1) = y*_{k−1}(k+j) + S^{(k−1)}_{j+1} Δu(k−1),
+  // the previous sample's prediction with the move it applied (linear response about x(k−1)),
+  // shifted by one sample and corrected by the output error it makes now — the classic DMC
+  // update (Garcia & Morshedi 1986) in place of step 3. It is used only when the caller says
+  // the outputs are those of the previous sample (set_outputs_unchanged, before each step),
+  // u(k−1) is the u(k) that sample returned, the new horizon fits in the old one shifted,
+  // the step responses are linearized and there is one QP per sample; and at most N − 1
+  // samples in a row. Exact for a linear plant; for the biped it drops what the nonlinear
+  // plant would do differently from x(k) than the linear model from x(k−1) predicted.
+  void set_free_response_refresh(int n) { refresh_ = n < 1 ? 1 : n; }
+  void set_outputs_unchanged(bool same) { outputs_unchanged_ = same; }
 
   void set_step_response_method(StepResponseMethod m, double delta) {
     method_ = m;
@@ -153,6 +169,10 @@ class SuccessiveQdmc {
   StepResponseMethod method_ = StepResponseMethod::kLinearized;
   double delta_ = 10.0;       // step size of kNonlinear (input units)
   Eigen::VectorXd u_step_;    // nu, u(k−1) + δ e_j
+  int refresh_ = 1, reused_in_a_row_ = 0, y_hat_cols_ = 0;
+  bool outputs_unchanged_ = false, have_y_hat_ = false;
+  Eigen::MatrixXd y_hat_;     // ny × P_max: the last sample's prediction with its applied move
+  Eigen::VectorXd u_applied_, du_applied_, y_now_;  // nu, nu, ny
 };
 
 }  // namespace biped::control

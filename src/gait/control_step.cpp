@@ -22,6 +22,10 @@ struct ControlStep::Impl {
   std::vector<ResolvedOutput> padded;
   control::SuccessiveQdmc qdmc;
   control::QdmcObjectives obj;
+  // the last sample's outputs and contact flags (free-response reuse needs them unchanged)
+  std::vector<ResolvedOutput> last_padded;
+  std::array<bool, 2> last_stance{};
+  std::array<bool, model::kNumContacts> last_as_air{}, last_in_air{};
 
   static control::QdmcSettings settings_of(const ControllerSpec& s) {
     control::QdmcSettings q;
@@ -39,6 +43,8 @@ struct ControlStep::Impl {
         qdmc((p.set_outputs(std::vector<ResolvedOutput>(kMaxOutputs), {}), p), kMaxHorizon, settings_of(s)),
         obj(p.num_inputs(), kMaxOutputs, kMaxHorizon) {
     qdmc.set_iterations(s.iterations);
+    qdmc.set_free_response_refresh(s.free_response_refresh);
+    last_padded.reserve(kMaxOutputs);
     qdmc.set_drop_limits_when_infeasible(s.drop_limits_when_infeasible);
     const auto& act = p.actuated_joints();
     for (std::size_t i = 0; i < act.size(); ++i) {
@@ -104,6 +110,17 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   }
   const auto& act = I.plant.actuated_joints();
   for (std::size_t i = 0; i < act.size(); ++i) I.obj.move_suppression[static_cast<int>(i)] = p.move_suppression[act[i]];
+  auto same_output = [](const ResolvedOutput& a, const ResolvedOutput& b) {
+    return a.quantity == b.quantity && a.index == b.index && a.sign == b.sign && a.scale == b.scale;
+  };
+  bool same = I.last_padded.size() == I.padded.size() && I.last_stance == p.stance &&
+              I.last_as_air == p.linearize_as_air && I.last_in_air == p.predict_in_air;
+  for (std::size_t r = 0; same && r < I.padded.size(); ++r) same = same_output(I.last_padded[r], I.padded[r]);
+  I.qdmc.set_outputs_unchanged(same);
+  I.last_padded.assign(I.padded.begin(), I.padded.end());
+  I.last_stance = p.stance;
+  I.last_as_air = p.linearize_as_air;
+  I.last_in_air = p.predict_in_air;
   I.plant.set_outputs(I.padded, p.stance);
   I.plant.set_linearize_as_air(p.linearize_as_air);
   I.plant.set_predict_in_air(p.predict_in_air);

@@ -167,6 +167,11 @@ struct ControllerSpec {
   // QPs per sample (SuccessiveQdmc::set_iterations): 1 is the paper's scheme; more refine the
   // plan against the nonlinear model (Gauss–Newton, each one more nonlinear run).
   int iterations = 1;
+  // Free-response reuse (SuccessiveQdmc::set_free_response_refresh; not in the paper, issue
+  // 7's approximation): 1 integrates the nonlinear free response at every sample; N > 1 lets
+  // up to N − 1 samples in a row shift the last prediction instead, while the phase's outputs
+  // and contact flags stay the same.
+  int free_response_refresh = 1;
   // A QP made infeasible by the output limits is solved again without them (its sample record
   // keeps qp_status infeasible with sample_status ok) instead of holding the inputs.
   bool drop_limits_when_infeasible = false;

@@ -158,4 +158,90 @@ TEST(QdmcRefinement, MinimumHorizonCanChangeBetweenSamples) {
   EXPECT_EQ(ctrl.solver().effective_horizon(1), 1);
 }
 
+
+TEST(QdmcRefinement, FreeResponseReuseIsExactForALinearPlant) {
+  // For an exactly discretized linear plant the last prediction with its applied move, shifted
+  // by a sample, is the next free response, and the output error it makes is 0: with refresh
+  // 5 samples 1-4 of each five reuse it, and free responses and moves agree with integrating
+  // at every sample; the fifth integrates (at most refresh - 1 reuses in a row).
+  QdmcSettings set;
+  set.min_horizon = 2;
+  const int P0 = 14;
+  VectorXd x0(4), u1(2), u2(2);
+  x0 << 0.1, -0.2, 0.3, 0.0;
+  u1 << 0.2, -0.1;
+  u2 = u1;
+  LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
+  SuccessiveQdmc every(p1, P0, set), reuse(p2, P0, set);
+  reuse.set_free_response_refresh(5);
+  auto x1 = p1.make_state(x0), x2 = p2.make_state(x0);
+  const double dt = 0.05;
+  int reused = 0;
+  for (int k = 0; k < 11; ++k) {
+    const int P = P0 - k;
+    QdmcObjectives o = masses_objectives(P);
+    reuse.set_outputs_unchanged(true);
+    const auto r1 = every.step(*x1, u1, o, dt, P);
+    const auto r2 = reuse.step(*x2, u2, o, dt, P);
+    ASSERT_EQ(r1.status, SampleStatus::Ok) << k;
+    ASSERT_EQ(r2.status, SampleStatus::Ok) << k;
+    EXPECT_FALSE(r1.free_response_reused);
+    EXPECT_EQ(r2.free_response_reused, k % 5 != 0) << k;
+    reused += r2.free_response_reused;
+    const MatrixXd f1 = every.free_response(), f2 = reuse.free_response();
+    ASSERT_EQ(f1.cols(), f2.cols());
+    EXPECT_LT((f1 - f2).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + f1.cwiseAbs().maxCoeff())) << k;
+    EXPECT_LT((every.u_next() - reuse.u_next()).norm(), 1e-8) << k;
+    u1 = every.u_next();
+    u2 = reuse.u_next();
+    ASSERT_TRUE(p1.advance(*x1, u1, dt));
+    ASSERT_TRUE(p2.advance(*x2, u2, dt));
+  }
+  EXPECT_EQ(reused, 8);
+  // outputs changed (the caller says so), or inputs that are not the returned move: integrate
+  QdmcObjectives o = masses_objectives(P0 - 11);
+  reuse.set_outputs_unchanged(false);
+  EXPECT_FALSE(reuse.step(*x2, u2, o, dt, P0 - 11).free_response_reused);
+  reuse.set_outputs_unchanged(true);
+  u2 = reuse.u_next();
+  u2[0] += 1e-3;
+  EXPECT_FALSE(reuse.step(*x2, u2, o, dt, P0 - 11).free_response_reused);
+}
+
+TEST(QdmcRefinement, FreeResponseReuseCorrectsByTheOutputError) {
+  // a state disturbed between samples (not what the last prediction saw): the reused free
+  // response is the shifted prediction plus the present output error, so its first sample's
+  // error against the integrated one is second order in the disturbance's dynamics only
+  QdmcSettings set;
+  set.min_horizon = 2;
+  const int P = 12;
+  VectorXd x0(4), u(2);
+  x0 << 0.1, -0.2, 0.3, 0.0;
+  u << 0.2, -0.1;
+  LinearPlant p = coupled_masses(), q = coupled_masses();
+  SuccessiveQdmc reuse(p, P, set), every(q, P, set);
+  reuse.set_free_response_refresh(3);
+  auto x = p.make_state(x0);
+  QdmcObjectives o = masses_objectives(P);
+  reuse.set_outputs_unchanged(true);
+  ASSERT_EQ(reuse.step(*x, u, o, 0.05, P).status, SampleStatus::Ok);
+  u = reuse.u_next();
+  ASSERT_TRUE(p.advance(*x, u, 0.05));
+  VectorXd y0(2), y1(2);
+  p.outputs(*x, y0);
+  // disturb the positions: a constant output offset that a pure shift would miss
+  auto& xs = static_cast<LinearPlant::LinState&>(*x);
+  xs.x[0] += 0.01;
+  p.outputs(*x, y1);
+  QdmcObjectives o2 = masses_objectives(P - 1);
+  const auto r = reuse.step(*x, u, o2, 0.05, P - 1);
+  ASSERT_TRUE(r.free_response_reused);
+  auto xq = q.make_state(xs.x);
+  ASSERT_EQ(every.step(*xq, u, o2, 0.05, P - 1).status, SampleStatus::Ok);
+  // the first reused sample carries the measured offset y1 - y0 (to first order)
+  const MatrixXd fr = reuse.free_response(), fe = every.free_response();
+  EXPECT_LT((fr.col(0) - fe.col(0)).norm(), 0.5 * (y1 - y0).norm());
+  EXPECT_GT((y1 - y0).norm(), 1e-3);
+}
+
 }  // namespace
