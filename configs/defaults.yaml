@@ -226,6 +226,8 @@ controller:
                              # nonlinear model (Gauss-Newton; control/successive_qdmc.hpp)
   free_response_refresh: 1   # not in the paper: 1 integrates y* at every sample; n > 1: up to
                              # n - 1 samples in a row shift the last prediction (README "Performance")
+  output_jacobian_along_free_response: false   # not in the paper: S_i = C(x*_i) W_i, the
+                             # output Jacobian at the free response's i-th state (false: at x(k))
   drop_limits_when_infeasible: false   # a QP the output limits make infeasible is solved again
                              # without them (false: the paper's scheme, inputs held)
   swing_foot_predicted_in_air: false   # not in the paper: the swing phase's free response lets the

@@ -205,6 +205,9 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.field("free_response_refresh", c.free_response_refresh, Range::between(1, 100),
           "not in the paper: 1 integrates the free response y* at every sample; n > 1 lets up to n - 1 "
           "samples in a row shift the last prediction (DMC's update) while the outputs stay the same");
+  v.field("output_jacobian_along_free_response", c.output_jacobian_along_free_response,
+          "not in the paper: step responses S_i = C(x*_i) W_i with the output Jacobian at the free "
+          "response's state after i samples (false: C at x(k), the paper's)");
   v.field("drop_limits_when_infeasible", c.drop_limits_when_infeasible,
           "a QP the output limits make infeasible is solved again without them (else the inputs are held)");
   v.field("swing_foot_predicted_in_air", c.swing_foot_predicted_in_air,

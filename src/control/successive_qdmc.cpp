@@ -55,6 +55,9 @@ SuccessiveQdmc::SuccessiveQdmc(ControlledPlant& plant, int P_max, QdmcSettings s
   u_applied_.setZero(nu);
   du_applied_.setZero(nu);
   y_now_.setZero(ny);
+  A_tmp_.setZero(nx, nx);
+  B_tmp_.setZero(nx, nu);
+  C_all_.setZero(ny, nx * P_max);
 }
 
 SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
@@ -114,7 +117,34 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   } else {
     reused_in_a_row_ = 0;
   }
-  const int done = reuse ? Pe : run_open_loop(state, Pe, dt_s, y_free_, [&](int) { return u_prev; });
+  const bool along = c_along_ && linearized && !reuse;
+  int done = Pe;
+  if (reuse) {
+  } else if (!along) {
+    done = run_open_loop(state, Pe, dt_s, y_free_, [&](int) { return u_prev; });
+  } else {
+    // the free response, and the output Jacobian at each of its states; then S_i = C(x*_i) W_i
+    if (!scratch_) scratch_ = plant_.clone_state(state);
+    else plant_.copy_state(state, *scratch_);
+    const int nx = plant_.num_states();
+    for (int m = 0; m < Pe; ++m) {
+      if (!plant_.advance(*scratch_, u_prev, dt_s)) {
+        done = m;
+        break;
+      }
+      plant_.outputs(*scratch_, y_free_.col(m));
+      plant_.linearize(*scratch_, u_prev, A_tmp_, B_tmp_, C_all_.middleCols(m * nx, nx));
+    }
+    if (done == Pe) {
+      W_ = Gamma_;
+      for (int i = 0; i < Pe; ++i) {
+        S_.middleCols(i * nu, nu).noalias() = C_all_.middleCols(i * nx, nx) * W_;
+        W_next_.noalias() = Phi_ * W_;
+        W_next_ += Gamma_;
+        W_ = W_next_;
+      }
+    }
+  }
   if (done < Pe) {
     std::snprintf(res.qdmc.message, sizeof(res.qdmc.message),
                   "SuccessiveQdmc::step: free response failed at sample %d of %d: %.100s", done + 1, Pe,

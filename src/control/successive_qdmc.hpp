@@ -111,6 +111,12 @@ class SuccessiveQdmc {
   // plant would do differently from x(k) than the linear model from x(k−1) predicted.
   void set_free_response_refresh(int n) { refresh_ = n < 1 ? 1 : n; }
   void set_outputs_unchanged(bool same) { outputs_unchanged_ = same; }
+  // Output Jacobians along the free response (not in the paper): S_i = C(x*_i) W_i, with
+  // C(x*_i) the plant's output Jacobian at the free response's state after i samples instead
+  // of C(x(k)) for every i — for outputs whose gradient turns over the horizon (a swing heel's
+  // height near the bottom of its arc). W_i stays the linearization at x(k). One more
+  // linearize() per horizon sample; only with linearized step responses.
+  void set_output_jacobian_along_free_response(bool on) { c_along_ = on; }
 
   void set_step_response_method(StepResponseMethod m, double delta) {
     method_ = m;
@@ -173,6 +179,8 @@ class SuccessiveQdmc {
   bool outputs_unchanged_ = false, have_y_hat_ = false;
   Eigen::MatrixXd y_hat_;     // ny × P_max: the last sample's prediction with its applied move
   Eigen::VectorXd u_applied_, du_applied_, y_now_;  // nu, nu, ny
+  bool c_along_ = false;
+  Eigen::MatrixXd A_tmp_, B_tmp_, C_all_;  // nx × nx, nx × nu, ny × (nx·P_max): C(x*_i)
 };
 
 }  // namespace biped::control

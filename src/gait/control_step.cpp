@@ -44,6 +44,7 @@ struct ControlStep::Impl {
         obj(p.num_inputs(), kMaxOutputs, kMaxHorizon) {
     qdmc.set_iterations(s.iterations);
     qdmc.set_free_response_refresh(s.free_response_refresh);
+    qdmc.set_output_jacobian_along_free_response(s.output_jacobian_along_free_response);
     last_padded.reserve(kMaxOutputs);
     qdmc.set_drop_limits_when_infeasible(s.drop_limits_when_infeasible);
     const auto& act = p.actuated_joints();

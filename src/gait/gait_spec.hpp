@@ -172,6 +172,9 @@ struct ControllerSpec {
   // up to N − 1 samples in a row shift the last prediction instead, while the phase's outputs
   // and contact flags stay the same.
   int free_response_refresh = 1;
+  // Output Jacobians along the free response (SuccessiveQdmc::
+  // set_output_jacobian_along_free_response; not in the paper): S_i = C(x*_i) W_i.
+  bool output_jacobian_along_free_response = false;
   // A QP made infeasible by the output limits is solved again without them (its sample record
   // keeps qp_status infeasible with sample_status ok) instead of holding the inputs.
   bool drop_limits_when_infeasible = false;

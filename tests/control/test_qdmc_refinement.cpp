@@ -244,4 +244,58 @@ TEST(QdmcRefinement, FreeResponseReuseCorrectsByTheOutputError) {
   EXPECT_GT((y1 - y0).norm(), 1e-3);
 }
 
+
+TEST(QdmcRefinement, OutputJacobiansAlongTheFreeResponse) {
+  // a linear plant's C is the same everywhere: nothing changes
+  {
+    QdmcSettings set;
+    set.min_horizon = 2;
+    const int P = 10;
+    VectorXd x0(4), u(2);
+    x0 << 0.1, -0.2, 0.3, 0.0;
+    u << 0.2, -0.1;
+    QdmcObjectives o = masses_objectives(P);
+    LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
+    SuccessiveQdmc at(p1, P, set), along(p2, P, set);
+    along.set_output_jacobian_along_free_response(true);
+    auto x1 = p1.make_state(x0), x2 = p2.make_state(x0);
+    ASSERT_EQ(at.step(*x1, u, o, 0.05, P).status, SampleStatus::Ok);
+    ASSERT_EQ(along.step(*x2, u, o, 0.05, P).status, SampleStatus::Ok);
+    EXPECT_LT((at.step_response() - along.step_response()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((at.u_next() - along.u_next()).norm(), 1e-12);
+  }
+  // the pendulum's tip position turns with the arm: S_i = C(x*_i) W_i, x*_i the free
+  // response's i-th state (advanced here on a copy), W_i from the ZOH at x(k)
+  DoublePendulumPlant plant;
+  QdmcSettings set;
+  set.min_horizon = 1;
+  const int P = 12;
+  const double dt = 0.02;
+  SuccessiveQdmc ctrl(plant, P, set), ref(plant, P, set);
+  ctrl.set_output_jacobian_along_free_response(true);
+  QdmcObjectives o(2, 2, P);
+  o.outputs[0] = {OutputKind::EndPoint, 100.0, 0};
+  o.outputs[1] = {OutputKind::Continuous, 0.5, 0};
+  o.set_reference(0, 0.6);
+  DoublePendulumPlant::PState x;
+  x.x << 0.3, -0.2, 1.5, 0.5;
+  const VectorXd u = VectorXd::Constant(2, 0.5);
+  ASSERT_EQ(ref.step(x, u, o, dt, P).status, SampleStatus::Ok);
+  ASSERT_EQ(ctrl.step(x, u, o, dt, P).status, SampleStatus::Ok);
+  const MatrixXd S = ctrl.step_response(), S0 = ref.step_response();
+  const MatrixXd Phi = ref.Phi(), Gamma = ref.Gamma();
+  MatrixXd W = Gamma, A(4, 4), B(4, 2), C(2, 4);
+  DoublePendulumPlant::PState xs = x;
+  double turned = 0.0;
+  for (int i = 0; i < P; ++i) {
+    ASSERT_TRUE(plant.advance(xs, u, dt));
+    plant.linearize(xs, u, A, B, C);
+    const MatrixXd Si = C * W;
+    EXPECT_LT((S.middleCols(2 * i, 2) - Si).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + Si.cwiseAbs().maxCoeff())) << i;
+    turned = std::max(turned, (S.middleCols(2 * i, 2) - S0.middleCols(2 * i, 2)).cwiseAbs().maxCoeff());
+    W = Phi * W + Gamma;
+  }
+  EXPECT_GT(turned, 1e-4);  // the along-the-response S differs from C(x(k)) W_i
+}
+
 }  // namespace
