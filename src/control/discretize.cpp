@@ -178,20 +178,40 @@ bool ZohDiscretizer::discretize(const Eigen::Ref<const Eigen::MatrixXd>& A_c,
   return true;
 }
 
-void step_responses(const Eigen::Ref<const Eigen::MatrixXd>& Phi,
-                    const Eigen::Ref<const Eigen::MatrixXd>& Gamma,
-                    const Eigen::Ref<const Eigen::MatrixXd>& C, int P,
-                    Eigen::Ref<Eigen::MatrixXd> S, Eigen::Ref<Eigen::MatrixXd> W,
-                    Eigen::Ref<Eigen::MatrixXd> W_next) {
+namespace {
+// S_i = C_of(i) W_i, i = 1..P, W₁ = Γ, W_{i+1} = Φ W_i + Γ
+template <class COf>
+void step_response_recursion(const Eigen::Ref<const Eigen::MatrixXd>& Phi,
+                             const Eigen::Ref<const Eigen::MatrixXd>& Gamma, int P,
+                             Eigen::Ref<Eigen::MatrixXd> S, Eigen::Ref<Eigen::MatrixXd> W,
+                             Eigen::Ref<Eigen::MatrixXd> W_next, COf&& C_of) {
   const int nu = static_cast<int>(Gamma.cols());
   W = Gamma;  // W₁
   for (int i = 1; i <= P; ++i) {
-    S.middleCols((i - 1) * nu, nu).noalias() = C * W;  // S_i = C W_i
+    S.middleCols((i - 1) * nu, nu).noalias() = C_of(i) * W;  // S_i = C_i W_i
     if (i == P) break;
     W_next.noalias() = Phi * W;  // W_{i+1} = Φ W_i + Γ
     W_next += Gamma;
     W = W_next;
   }
+}
+}  // namespace
+
+void step_responses(const Eigen::Ref<const Eigen::MatrixXd>& Phi,
+                    const Eigen::Ref<const Eigen::MatrixXd>& Gamma,
+                    const Eigen::Ref<const Eigen::MatrixXd>& C, int P,
+                    Eigen::Ref<Eigen::MatrixXd> S, Eigen::Ref<Eigen::MatrixXd> W,
+                    Eigen::Ref<Eigen::MatrixXd> W_next) {
+  step_response_recursion(Phi, Gamma, P, S, W, W_next, [&](int) -> const Eigen::Ref<const Eigen::MatrixXd>& { return C; });
+}
+
+void step_responses_varying_c(const Eigen::Ref<const Eigen::MatrixXd>& Phi,
+                              const Eigen::Ref<const Eigen::MatrixXd>& Gamma,
+                              const Eigen::Ref<const Eigen::MatrixXd>& C_all, int P,
+                              Eigen::Ref<Eigen::MatrixXd> S, Eigen::Ref<Eigen::MatrixXd> W,
+                              Eigen::Ref<Eigen::MatrixXd> W_next) {
+  const int nx = static_cast<int>(Phi.rows());
+  step_response_recursion(Phi, Gamma, P, S, W, W_next, [&](int i) { return C_all.middleCols((i - 1) * nx, nx); });
 }
 
 }  // namespace biped::control

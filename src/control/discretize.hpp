@@ -84,4 +84,13 @@ void step_responses(const Eigen::Ref<const Eigen::MatrixXd>& Phi,
                     Eigen::Ref<Eigen::MatrixXd> S, Eigen::Ref<Eigen::MatrixXd> W,
                     Eigen::Ref<Eigen::MatrixXd> W_next);
 
+// The same with an output Jacobian per sample: S_i = C_i W_i, C_i the nx columns
+// (i−1)·nx … i·nx − 1 of C_all (ny × nx·P; SuccessiveQdmc's output Jacobians along the free
+// response).
+void step_responses_varying_c(const Eigen::Ref<const Eigen::MatrixXd>& Phi,
+                              const Eigen::Ref<const Eigen::MatrixXd>& Gamma,
+                              const Eigen::Ref<const Eigen::MatrixXd>& C_all, int P,
+                              Eigen::Ref<Eigen::MatrixXd> S, Eigen::Ref<Eigen::MatrixXd> W,
+                              Eigen::Ref<Eigen::MatrixXd> W_next);
+
 }  // namespace biped::control

@@ -81,9 +81,18 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   }
   u_next_ = u_prev;  // until a solved QP says otherwise
 
+  // Which free response (step 3): integrated (the paper's), the last prediction reused
+  // (set_free_response_refresh), or integrated with the output Jacobian at each of its states
+  // (set_output_jacobian_along_free_response, which then also makes the step responses).
+  const bool linearized = method_ == StepResponseMethod::kLinearized;
+  const bool reuse = refresh_ > 1 && linearized && iterations_ == 1 && outputs_unchanged_ && y_hat_cols_ > 0 &&
+                     reused_in_a_row_ < refresh_ - 1 && Pe <= y_hat_cols_ - 1 &&
+                     (u_prev.array() == u_applied_.array()).all();
+  const bool along = c_along_ && linearized && !reuse;
+  y_hat_cols_ = 0;
+
   // 1.–2. linearize at the current state and inputs, zero-order hold and unit step responses
   // S_i = C W_i, i = 1..P_eff (kNonlinear: S comes from the runs of step 2' instead)
-  const bool linearized = method_ == StepResponseMethod::kLinearized;
   if (linearized) plant_.linearize(state, u_prev, A_c_, B_c_, C_);
   const auto t1 = Clock::now();
   res.times.linearize_s = seconds(t0, t1);
@@ -97,17 +106,14 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
       res.times.total_s = seconds(t0, Clock::now());
       return res;
     }
-    step_responses(Phi_, Gamma_, C_, Pe, S_.leftCols(nu * Pe), W_, W_next_);
+    if (!along) step_responses(Phi_, Gamma_, C_, Pe, S_.leftCols(nu * Pe), W_, W_next_);
   }
   const auto t2 = Clock::now();
   res.times.step_response_s = seconds(t1, t2);
 
   // 3. free response y*: the nonlinear plant on a copy of the state, inputs held at u(k−1);
-  // or, with set_free_response_refresh, the last prediction shifted and corrected
-  const bool reuse = refresh_ > 1 && linearized && iterations_ == 1 && outputs_unchanged_ && have_y_hat_ &&
-                     reused_in_a_row_ < refresh_ - 1 && Pe <= y_hat_cols_ - 1 &&
-                     (u_prev.array() == u_applied_.array()).all();
-  have_y_hat_ = false;
+  // or the last prediction shifted and corrected by the present output error
+  int done = Pe;
   if (reuse) {
     plant_.outputs(state, y_now_);
     y_now_ -= y_hat_.col(0);  // the output error of the last prediction, now
@@ -116,33 +122,15 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
     res.free_response_reused = true;
   } else {
     reused_in_a_row_ = 0;
-  }
-  const bool along = c_along_ && linearized && !reuse;
-  int done = Pe;
-  if (reuse) {
-  } else if (!along) {
-    done = run_open_loop(state, Pe, dt_s, y_free_, [&](int) { return u_prev; });
-  } else {
-    // the free response, and the output Jacobian at each of its states; then S_i = C(x*_i) W_i
-    if (!scratch_) scratch_ = plant_.clone_state(state);
-    else plant_.copy_state(state, *scratch_);
-    const int nx = plant_.num_states();
-    for (int m = 0; m < Pe; ++m) {
-      if (!plant_.advance(*scratch_, u_prev, dt_s)) {
-        done = m;
-        break;
-      }
-      plant_.outputs(*scratch_, y_free_.col(m));
-      plant_.linearize(*scratch_, u_prev, A_tmp_, B_tmp_, C_all_.middleCols(m * nx, nx));
-    }
-    if (done == Pe) {
-      W_ = Gamma_;
-      for (int i = 0; i < Pe; ++i) {
-        S_.middleCols(i * nu, nu).noalias() = C_all_.middleCols(i * nx, nx) * W_;
-        W_next_.noalias() = Phi_ * W_;
-        W_next_ += Gamma_;
-        W_ = W_next_;
-      }
+    auto hold = [&](int) { return u_prev; };
+    if (!along) {
+      done = run_open_loop(state, Pe, dt_s, y_free_, hold);
+    } else {
+      const int nx = plant_.num_states();
+      done = run_open_loop(state, Pe, dt_s, y_free_, hold, [&](int m) {
+        plant_.linearize(*scratch_, u_prev, A_tmp_, B_tmp_, C_all_.middleCols(m * nx, nx));
+      });
+      if (done == Pe) step_responses_varying_c(Phi_, Gamma_, C_all_.leftCols(nx * Pe), Pe, S_.leftCols(nu * Pe), W_, W_next_);
     }
   }
   if (done < Pe) {
@@ -233,7 +221,6 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
     }
     y_hat_cols_ = Pe;
     u_applied_ = u_next_;
-    have_y_hat_ = true;
   }
   if (res.qdmc.status == QpStatus::Solved) {
     res.status = SampleStatus::Ok;

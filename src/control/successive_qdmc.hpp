@@ -115,7 +115,8 @@ class SuccessiveQdmc {
   // C(x*_i) the plant's output Jacobian at the free response's state after i samples instead
   // of C(x(k)) for every i — for outputs whose gradient turns over the horizon (a swing heel's
   // height near the bottom of its arc). W_i stays the linearization at x(k). One more
-  // linearize() per horizon sample; only with linearized step responses.
+  // linearize() per horizon sample (their time, and the step responses', count as the free
+  // response's in SampleTimes); only with linearized step responses.
   void set_output_jacobian_along_free_response(bool on) { c_along_ = on; }
 
   void set_step_response_method(StepResponseMethod m, double delta) {
@@ -144,17 +145,24 @@ class SuccessiveQdmc {
 
  private:
   // Advances the nonlinear plant from `state` (on the scratch copy) for P samples with the
-  // inputs input_at(m), m = 0..P−1, writing the outputs after each sample into Y's columns.
+  // inputs input_at(m), m = 0..P−1, writing the outputs after each sample into Y's columns
+  // and then calling after_sample(m) (the scratch state is that sample's).
   // Returns the samples done: P, or the sample whose advance failed (plant.last_error()).
-  template <class Inputs>
-  int run_open_loop(const ControlledPlant::State& state, int P, double dt_s, Eigen::MatrixXd& Y, Inputs&& input_at) {
+  template <class Inputs, class After>
+  int run_open_loop(const ControlledPlant::State& state, int P, double dt_s, Eigen::MatrixXd& Y, Inputs&& input_at,
+                    After&& after_sample) {
     if (!scratch_) scratch_ = plant_.clone_state(state);  // the warm-up: allocates once
     else plant_.copy_state(state, *scratch_);
     for (int m = 0; m < P; ++m) {
       if (!plant_.advance(*scratch_, input_at(m), dt_s)) return m;
       plant_.outputs(*scratch_, Y.col(m));
+      after_sample(m);
     }
     return P;
+  }
+  template <class Inputs>
+  int run_open_loop(const ControlledPlant::State& state, int P, double dt_s, Eigen::MatrixXd& Y, Inputs&& input_at) {
+    return run_open_loop(state, P, dt_s, Y, input_at, [](int) {});
   }
 
   ControlledPlant& plant_;
@@ -175,8 +183,9 @@ class SuccessiveQdmc {
   StepResponseMethod method_ = StepResponseMethod::kLinearized;
   double delta_ = 10.0;       // step size of kNonlinear (input units)
   Eigen::VectorXd u_step_;    // nu, u(k−1) + δ e_j
-  int refresh_ = 1, reused_in_a_row_ = 0, y_hat_cols_ = 0;
-  bool outputs_unchanged_ = false, have_y_hat_ = false;
+  int refresh_ = 1, reused_in_a_row_ = 0;
+  int y_hat_cols_ = 0;        // samples in y_hat_; 0: none (the last sample made no prediction to reuse)
+  bool outputs_unchanged_ = false;
   Eigen::MatrixXd y_hat_;     // ny × P_max: the last sample's prediction with its applied move
   Eigen::VectorXd u_applied_, du_applied_, y_now_;  // nu, nu, ny
   bool c_along_ = false;

@@ -44,14 +44,13 @@ double BipedPlant::output_value(const model::Model& m, const ResolvedOutput& o, 
       return model::com_velocity(m, q, qd).x();
     }
     case Quantity::kComRadialVelocity: {
-      // r = CoM − ankle (the foot segment's origin); ṙ·r/|r|, the ankle's velocity as the
-      // directional derivative of its position along q̇ (central difference, exact to O(ε²))
+      // r = CoM − ankle (the foot segment's origin); ṙ·r/|r|, the ankle's velocity that of the
+      // foot's origin (model::point_jacobian, offset 0)
       const model::VecQd qd = s.x.tail<kNq>();
-      const Eigen::Vector2d r = model::com_position(m, q) - model::kinematics<double>(m.body, q).origin[o.index];
-      const double eps = 1e-6;
-      const Eigen::Vector2d a_p = model::kinematics<double>(m.body, model::VecQd(q + eps * qd)).origin[o.index];
-      const Eigen::Vector2d a_m = model::kinematics<double>(m.body, model::VecQd(q - eps * qd)).origin[o.index];
-      const Eigen::Vector2d v = model::com_velocity(m, q, qd) - (a_p - a_m) / (2.0 * eps);
+      const auto k = model::kinematics<double>(m.body, q);
+      const Eigen::Vector2d r = model::com_position(m, q) - k.origin[o.index];
+      const Eigen::Vector2d ankle_v = model::point_jacobian(m.body, k, qd, o.index, model::Vec2d{}).v;
+      const Eigen::Vector2d v = model::com_velocity(m, q, qd) - ankle_v;
       const double n = r.norm();
       return n > 0.0 ? v.dot(r) / n : 0.0;
     }
@@ -74,7 +73,7 @@ double BipedPlant::output_value(const model::Model& m, const ResolvedOutput& o, 
     case Quantity::kCenterOfPressure: {
       // the normal forces of the foot's heel and ball (as kNormalForce), their moment about
       // the ankle along the ground's tangent, divided by their sum
-      const int side = (o.index == model::kFootL) ? model::kLeft : model::kRight;
+      const int side = model::side_of_foot(o.index);
       const Eigen::Vector2d ankle = model::kinematics<double>(m.body, q).origin[o.index];
       const Eigen::Vector2d tangent(m.ground.tx(), m.ground.ty());
       double f_sum = 0.0, moment = 0.0;

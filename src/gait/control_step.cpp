@@ -45,8 +45,8 @@ struct ControlStep::Impl {
     qdmc.set_iterations(s.iterations);
     qdmc.set_free_response_refresh(s.free_response_refresh);
     qdmc.set_output_jacobian_along_free_response(s.output_jacobian_along_free_response);
-    last_padded.reserve(kMaxOutputs);
     qdmc.set_drop_limits_when_infeasible(s.drop_limits_when_infeasible);
+    last_padded.reserve(kMaxOutputs);
     const auto& act = p.actuated_joints();
     for (std::size_t i = 0; i < act.size(); ++i) {
       const int type = act[i] % 3;
@@ -111,14 +111,9 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   }
   const auto& act = I.plant.actuated_joints();
   for (std::size_t i = 0; i < act.size(); ++i) I.obj.move_suppression[static_cast<int>(i)] = p.move_suppression[act[i]];
-  auto same_output = [](const ResolvedOutput& a, const ResolvedOutput& b) {
-    return a.quantity == b.quantity && a.index == b.index && a.sign == b.sign && a.scale == b.scale;
-  };
-  bool same = I.last_padded.size() == I.padded.size() && I.last_stance == p.stance &&
-              I.last_as_air == p.linearize_as_air && I.last_in_air == p.predict_in_air;
-  for (std::size_t r = 0; same && r < I.padded.size(); ++r) same = same_output(I.last_padded[r], I.padded[r]);
-  I.qdmc.set_outputs_unchanged(same);
-  I.last_padded.assign(I.padded.begin(), I.padded.end());
+  I.qdmc.set_outputs_unchanged(I.last_padded == I.padded && I.last_stance == p.stance &&
+                               I.last_as_air == p.linearize_as_air && I.last_in_air == p.predict_in_air);
+  I.last_padded = I.padded;  // same size after the first sample: no allocation
   I.last_stance = p.stance;
   I.last_as_air = p.linearize_as_air;
   I.last_in_air = p.predict_in_air;

@@ -71,6 +71,9 @@ struct ResolvedOutput {
   int index = 0;  // joint (model::Joint), segment (model::Segment) or contact point
   double sign = 1.0;
   double scale = 1.0;  // rad → deg for angles
+  bool operator==(const ResolvedOutput& o) const {
+    return quantity == o.quantity && index == o.index && sign == o.sign && scale == o.scale;
+  }
 };
 
 // Legs by role: which side swings (swing phase) or is in front (double support).

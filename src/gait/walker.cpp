@@ -258,7 +258,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       if (r.quantity == Quantity::kNormalForce && st.s.contact.mode[r.index] == ContactMode::kAir) continue;
       if (r.quantity == Quantity::kCenterOfPressure) {
         // a foot on one point has its CoP there, which no move can shift in the frozen contact
-        const int side = (r.index == model::kFootL) ? model::kLeft : model::kRight;
+        const int side = model::side_of_foot(r.index);
         if (st.s.contact.mode[model::heel_of(side)] == ContactMode::kAir ||
             st.s.contact.mode[model::ball_of(side)] == ContactMode::kAir)
           continue;
@@ -318,11 +318,15 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     }
   };
 
-  if (!begin_swing()) {
+  // what every return reports: where the walk ended, its CPU and CVODE's work
+  auto finish = [&] {
     res.t_end_s = st.s.t_s;
     res.cpu_seconds = thread_cpu_seconds() - cpu0;
     res.plant_stats = real.stats();
     res.prediction_stats = bp.prediction_stats();
+  };
+  if (!begin_swing()) {
+    finish();
     return res;
   }
   res.trajectory.record(m, st.s, in);
@@ -450,10 +454,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     res.status = "failed";
     res.message = "time limit of " + std::to_string(settings.max_duration_s) + " s reached";
   }
-  res.t_end_s = st.s.t_s;
-  res.cpu_seconds = thread_cpu_seconds() - cpu0;
-  res.plant_stats = real.stats();
-  res.prediction_stats = bp.prediction_stats();
+  finish();
   return res;
 }
 

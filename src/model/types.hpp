@@ -48,6 +48,7 @@ constexpr int shank_of(int side) { return side == kRight ? kShankR : kShankL; }
 constexpr int foot_of(int side) { return side == kRight ? kFootR : kFootL; }
 constexpr int heel_of(int side) { return side == kRight ? kHeelR : kHeelL; }
 constexpr int ball_of(int side) { return side == kRight ? kBallR : kBallL; }
+constexpr int side_of_foot(int foot) { return foot == kFootL ? kLeft : kRight; }
 
 inline constexpr std::array<const char*, kNumSegments> kSegmentNames = {
     "trunk", "thigh_r", "shank_r", "foot_r", "thigh_l", "shank_l", "foot_l"};

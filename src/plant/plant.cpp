@@ -321,8 +321,6 @@ AdvanceResult Plant::advance(PlantState& state, const model::PlantInput& input, 
   };
   // CVODE's counters run from the last CVodeReInit: subtract what an earlier call that this
   // one continues (IntegratorSettings::continuation) has already counted
-  // CVODE's counters run from the last CVodeReInit: what an earlier call that this one
-  // continues (IntegratorSettings::continuation) has counted is subtracted
   auto collect = [&]() {
     PlantStats now;
     CVodeGetNumSteps(cv, &now.steps);

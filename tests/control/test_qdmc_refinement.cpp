@@ -32,14 +32,25 @@ QdmcObjectives masses_objectives(int P) {
   return o;
 }
 
+// The coupled masses' start used by these tests: a displaced state and nonzero inputs.
+VectorXd masses_x0() {
+  VectorXd x0(4);
+  x0 << 0.1, -0.2, 0.3, 0.0;
+  return x0;
+}
+VectorXd masses_u0() {
+  VectorXd u(2);
+  u << 0.2, -0.1;
+  return u;
+}
+
 TEST(QdmcRefinement, NonlinearStepResponsesOfALinearPlantAreItsStepResponses) {
   // for a linear plant (y(u + δe_j) − y(u))/δ is the unit step response exactly, whatever δ
   const int P = 10;
   QdmcSettings set;
   set.min_horizon = 2;
-  VectorXd x0(4), u(2);
-  x0 << 0.1, -0.2, 0.3, 0.0;
-  u << 0.2, -0.1;
+  const VectorXd x0 = masses_x0();
+  VectorXd u = masses_u0();
   QdmcObjectives o = masses_objectives(P);
   LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
   SuccessiveQdmc lin(p1, P, set), nl(p2, P, set);
@@ -58,9 +69,8 @@ TEST(QdmcRefinement, IterationsChangeNothingWhenTheModelIsExact) {
   const int P = 12;
   QdmcSettings set;
   set.min_horizon = 2;
-  VectorXd x0(4), u(2);
-  x0 << 0.1, -0.2, 0.3, 0.0;
-  u << 0.2, -0.1;
+  const VectorXd x0 = masses_x0();
+  VectorXd u = masses_u0();
   QdmcObjectives o = masses_objectives(P);
   LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
   SuccessiveQdmc one(p1, P, set), three(p2, P, set);
@@ -167,10 +177,8 @@ TEST(QdmcRefinement, FreeResponseReuseIsExactForALinearPlant) {
   QdmcSettings set;
   set.min_horizon = 2;
   const int P0 = 14;
-  VectorXd x0(4), u1(2), u2(2);
-  x0 << 0.1, -0.2, 0.3, 0.0;
-  u1 << 0.2, -0.1;
-  u2 = u1;
+  const VectorXd x0 = masses_x0();
+  VectorXd u1 = masses_u0(), u2 = u1;
   LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
   SuccessiveQdmc every(p1, P0, set), reuse(p2, P0, set);
   reuse.set_free_response_refresh(5);
@@ -215,9 +223,8 @@ TEST(QdmcRefinement, FreeResponseReuseCorrectsByTheOutputError) {
   QdmcSettings set;
   set.min_horizon = 2;
   const int P = 12;
-  VectorXd x0(4), u(2);
-  x0 << 0.1, -0.2, 0.3, 0.0;
-  u << 0.2, -0.1;
+  const VectorXd x0 = masses_x0();
+  VectorXd u = masses_u0();
   LinearPlant p = coupled_masses(), q = coupled_masses();
   SuccessiveQdmc reuse(p, P, set), every(q, P, set);
   reuse.set_free_response_refresh(3);
@@ -251,9 +258,8 @@ TEST(QdmcRefinement, OutputJacobiansAlongTheFreeResponse) {
     QdmcSettings set;
     set.min_horizon = 2;
     const int P = 10;
-    VectorXd x0(4), u(2);
-    x0 << 0.1, -0.2, 0.3, 0.0;
-    u << 0.2, -0.1;
+    const VectorXd x0 = masses_x0();
+    const VectorXd u = masses_u0();
     QdmcObjectives o = masses_objectives(P);
     LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
     SuccessiveQdmc at(p1, P, set), along(p2, P, set);

@@ -12,22 +12,28 @@
 namespace biped {
 namespace {
 
+// A random walking-like state: the hip at (hip_x, 0.95 m) moving forward, every angle in
+// ±0.6 rad and every rate in ±3 rad/s (the draws in a fixed order, so a seed fixes the state).
+void random_state(std::mt19937& rng, double hip_x, model::VecQd& q, model::VecQd& qd) {
+  std::uniform_real_distribution<double> ang(-0.6, 0.6), rate(-3.0, 3.0);
+  q[model::kHipX] = hip_x;
+  q[model::kHipY] = 0.95;
+  qd[model::kHipX] = 1.2 + 0.2 * rate(rng);
+  qd[model::kHipY] = 0.1 * rate(rng);
+  for (int k = model::kPhiTrunk; k < model::kNq; ++k) {
+    q[k] = ang(rng);
+    qd[k] = rate(rng);
+  }
+}
+
 TEST(GaitOutputs, ComRadialVelocityIsTheRateOfTheCoMAnkleDistance) {
   // v_r = d/dt |CoM − ankle|: compare with the central difference of the distance along q̇
   // (an independent path: positions only) at random states, for each leg.
   const model::Model m = model::default_model();
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> ang(-0.6, 0.6), rate(-3.0, 3.0);
   for (int trial = 0; trial < 20; ++trial) {
     model::VecQd q, qd;
-    q[model::kHipX] = 0.1;
-    q[model::kHipY] = 0.95;
-    qd[model::kHipX] = 1.2 + 0.2 * rate(rng);
-    qd[model::kHipY] = 0.1 * rate(rng);
-    for (int k = model::kPhiTrunk; k < model::kNq; ++k) {
-      q[k] = ang(rng);
-      qd[k] = rate(rng);
-    }
+    random_state(rng, 0.1, q, qd);
     const plant::PlantState s = plant::make_state(m, q, qd);
     for (const char* name : {"right_com_radial_velocity", "left_com_radial_velocity"}) {
       gait::OutputSpec spec;
@@ -66,17 +72,9 @@ TEST(GaitOutputs, RatesAreTheTimeDerivativesOfAnglesAndPointPositions) {
     model::Model m = model::default_model();
     m.ground.slope = slope;
     std::mt19937 rng(11);
-    std::uniform_real_distribution<double> ang(-0.6, 0.6), rate(-3.0, 3.0);
     for (int trial = 0; trial < 10; ++trial) {
       model::VecQd q, qd;
-      q[model::kHipX] = 0.2;
-      q[model::kHipY] = 0.95;
-      qd[model::kHipX] = 1.2 + 0.2 * rate(rng);
-      qd[model::kHipY] = 0.1 * rate(rng);
-      for (int k = model::kPhiTrunk; k < model::kNq; ++k) {
-        q[k] = ang(rng);
-        qd[k] = rate(rng);
-      }
+      random_state(rng, 0.2, q, qd);
       const double h = 1e-6;
       const plant::PlantState s = plant::make_state(m, q, qd);
       const plant::PlantState sp = plant::make_state(m, model::VecQd(q + h * qd), qd);
