@@ -234,6 +234,9 @@ controller:
                              # swing foot pass through the ground, as its linearization (foot in
                              # the air) does (false: it lands, as in the plant)
   replan_swing: false        # re-run App. B at every swing sample (the swing's end follows the body)
+  swing_ends_at_rest: true   # the swing ends when a swing-foot point comes to rest in front of the
+                             # stance foot (Sect. 2.1: "reaches zero velocity"); false: at its first
+                             # touch-down there (a sliding brush then ends the step)
   clearance:                 # swing-foot clearance limit (not in Table C2)
     height: 0.01             # m: heel and ball at least this high ...
     start_fraction: 0.15     # ... from this fraction of the planned swing ...

@@ -64,7 +64,7 @@ std::string to_json(const config::RunConfig& c, const gait::WalkResult& r, const
   j += fmt::format("\"E_m_active\": {}, ", json::number(s.E_m_active_J_per_kg_m));
   j += fmt::format("\"work_positive\": {}, ", json::number(s.work.total_positive_J()));
   j += fmt::format("\"work_negative\": {}, ", json::number(s.work.total_negative_J()));
-  j += fmt::format("\"scuffs\": {}, ", json::integer(r.scuffs));
+  j += fmt::format("\"scuffs\": {}, \"brushes\": {}, ", json::integer(r.scuffs), json::integer(r.brushes));
   j += fmt::format("\"cpu_seconds\": {}, ", json::number(r.cpu_seconds));
   j += fmt::format("\"real_time_factor\": {}, ", json::number(s.real_time_factor));
   j += "\"steps_detail\": [";

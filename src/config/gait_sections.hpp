@@ -213,6 +213,9 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.field("swing_foot_predicted_in_air", c.swing_foot_predicted_in_air,
           "not in the paper: in the swing phase the free response lets the swing foot pass through the ground, "
           "as the linearization (swing foot in the air) does");
+  v.field("swing_ends_at_rest", c.swing_ends_at_rest,
+          "the swing ends when a swing-foot point comes to rest in front of the stance foot (the paper's "
+          "Sect. 2.1: zero velocity); false: at its first touch-down there");
   v.field("replan_swing", c.replan_swing_every_sample,
           "re-run App. B at every swing sample from the current CoM state (the swing's end follows the body)");
   v.section_fn("clearance", "swing-foot clearance limit (not in Table C2; gait_spec.hpp)", [&](auto& v) {

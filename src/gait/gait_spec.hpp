@@ -196,6 +196,14 @@ struct ControllerSpec {
   // vertical (estimated at its present rate; never the horizon's last sample): the swing
   // foot's lowest point on its arc, which a fixed fraction of a short planned swing misses.
   bool clearance_until_shank_vertical = false;
+  // When the swing ends. false (DESIGN.md): at the swing foot's first touch-down in front of
+  // the stance foot. true (the paper's Sect. 2.1: "the beginning of the double-support phase
+  // is defined as the moment at which the heel or toe of the previous swing leg reaches zero
+  // velocity"): at the first swing-foot point that comes to rest (sticks) in front of the
+  // stance foot; a touch-down that slides and lifts off again (a scuff at the bottom of the
+  // foot's arc) leaves the swing going, and while the swing foot touches, it is linearized
+  // in the air (as it is planned).
+  bool swing_ends_at_rest = true;
   // Not in the paper: in the swing phase the prediction (free response y*) lets the swing
   // foot pass through the ground, as the linearization (swing foot in the air) does. With
   // the torques held the free response lands the foot within the horizon from early in the

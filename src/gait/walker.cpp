@@ -353,6 +353,10 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     }
     prob.move_suppression = move_suppression_of(ctrl, phase != Phase::kSwing, stance);
     if (phase != Phase::kSwing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
+    if (phase == Phase::kSwing && ctrl.swing_ends_at_rest) {
+      prob.linearize_as_air[model::heel_of(swing)] = true;
+      prob.linearize_as_air[model::ball_of(swing)] = true;
+    }
     prob.step_response = phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response;
     SampleRecord rec;
     rec.t_s = st.s.t_s;
@@ -388,18 +392,26 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       for (int e = 0; e < ev.count; ++e) {
         const auto& x = ev.events[e];
         const int side = (x.point == model::kHeelL || x.point == model::kBallL) ? model::kLeft : model::kRight;
-        if (phase == Phase::kSwing && side == swing && x.from == ContactMode::kAir && !heel_contact) {
+        const bool ends_swing = ctrl.swing_ends_at_rest
+                                    ? (x.to == ContactMode::kStick || x.from == ContactMode::kAir)
+                                    : x.from == ContactMode::kAir;
+        if (phase == Phase::kSwing && side == swing && ends_swing && !heel_contact) {
           // a touch-down ends the swing only in front of the stance foot: a toe that brushes
           // the ground behind it (foot clearance) is a scuff and the swing goes on
           const model::VecQd q = st.s.x.head<kNq>();
           const double x_heel_sw = model::contact_point_position(m, q, model::heel_of(swing)).x();
           const double x_ball_st = model::contact_point_position(m, q, model::ball_of(stance)).x();
           if (x_heel_sw <= x_ball_st) {
-            ++res.scuffs;
+            if (x.from == ContactMode::kAir) ++res.scuffs;
+            continue;
+          }
+          if (ctrl.swing_ends_at_rest && x.from == ContactMode::kAir && x.to != ContactMode::kStick) {
+            ++res.brushes;  // touched down sliding: the swing goes on until a point rests
             continue;
           }
           heel_contact = true;
           t_event_hc = x.t_s;
+          if (ctrl.swing_ends_at_rest) res.steps.back().t_stick_s = x.t_s;
           step_len_at_hc = model::contact_point_position(m, q, model::heel_of(swing)).x() -
                            model::contact_point_position(m, q, model::heel_of(stance)).x();
           for (int i = 0; i < model::kNx; ++i) res.steps.back().x_at_contact[i] = st.s.x[i];

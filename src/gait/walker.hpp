@@ -67,6 +67,7 @@ struct WalkResult {
   double t_end_s = 0.0;
   int cycles_completed = 0;
   int scuffs = 0;  // swing-foot touch-downs behind the stance foot (no heel contact)
+  int brushes = 0; // swing_ends_at_rest: touch-downs in front of it that did not end the swing
   plant::Trajectory trajectory;
   std::vector<StepRecord> steps;
   std::vector<SampleRecord> samples;

@@ -1,7 +1,10 @@
 // The swing-phase options of issue 4's short steps (README "Walking", the swing leg lagging
-// its plan): from the fast start (1.35 m/s, 15°) the basic gait's first heel lands early and
-// short, at the bottom of the foot's arc just after the clearance window (0.324 s of the
-// planned 0.455 s, S 0.39 m). Each option keeps the foot up past that point.
+// its plan): from the fast start (1.35 m/s, 15°), when the swing ends at the swing foot's
+// first touch-down (controller.swing_ends_at_rest false), the basic gait's first heel lands
+// early and short, at the bottom of the foot's arc just after the clearance window (0.324 s
+// of the planned 0.455 s, S 0.39 m). Each option keeps the foot up past that point. The
+// paper's phase rule (the swing ends when a swing-foot point comes to rest) lets that brush
+// slide and the swing go on.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +19,7 @@ gait::WalkResult first_swing(const std::function<void(gait::ControllerSpec&)>& o
   config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
   c.initial.walking.speed_m_per_s = 1.35;
   c.initial.walking.stance_leg_angle_rad = 15.0 * M_PI / 180.0;
+  c.controller.qdmc.swing_ends_at_rest = false;
   option(c.controller.qdmc);
   gait::WalkSettings ws;
   ws.max_duration_s = 0.55;
@@ -32,6 +36,18 @@ TEST(GaitSwing, BasicGaitLandsEarlyFromTheFastStart) {
   EXPECT_GT(first_contact_s(r), 0.2);
   EXPECT_LT(first_contact_s(r), 0.36);  // measured 0.324 s
   EXPECT_LT(r.steps.front().step_length_m, 0.5);  // measured 0.388 m
+}
+
+// The paper's rule (the default): the same start's foot brushes the ground at the bottom of
+// its arc, slides, lifts off and lands at the planned time (measured 0.443 s, S 0.653 m).
+TEST(GaitSwing, TheSwingEndsWhenTheFootComesToRestNotAtItsFirstBrush) {
+  const gait::WalkResult r = first_swing([](gait::ControllerSpec& c) { c.swing_ends_at_rest = true; });
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_GE(r.brushes, 1);
+  EXPECT_GT(first_contact_s(r), 0.4);
+  EXPECT_GT(r.steps.front().step_length_m, 0.6);
+  // the swing ends at rest: the step's double support starts at its heel-contact time
+  EXPECT_DOUBLE_EQ(r.steps.front().t_stick_s, r.steps.front().t_heel_contact_s);
 }
 
 // Heights >= 0 after the window: the heel lands on time (measured 0.433 s), still short.
