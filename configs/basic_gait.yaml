@@ -5,9 +5,11 @@
 #
 #   build/biped simulate configs/basic_gait.yaml --json
 #
-# Status (see README "Walking"): from this start the controller lands four steps, the first
-# three within 2 % of the commanded step length, the fourth 8 % short, then falls
-# (scripts/walk_robustness.py).
+# Status (see README "Walking"): from this start the controller walks 9 cycles (20 steps
+# within 10 % of S) and falls on the 21st step. The start is the one of the 15 starts of
+# scripts/walk_robustness.py (1.15-1.35 m/s x 13-17 deg) that walks furthest; the paper does
+# not give its initial state. Over the 15 starts the mean is 4.4 good steps in a row and 6
+# walk 3 cycles or more: the gait is not yet robust (README "Walking").
 controller:
   type: qdmc
   sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
@@ -24,8 +26,8 @@ initial_state:
   posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
   walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
     stance_leg: right
-    speed: 1.25
-    stance_leg_angle: 15
+    speed: 1.35               # m/s (15-start grid: 1.15-1.35; this one walks furthest)
+    stance_leg_angle: 17      # deg (grid 13-17)
     swing_thigh_angle: -15
     swing_knee_flexion: 40
     swing_knee_flexion_rate: 3

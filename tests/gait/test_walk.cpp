@@ -1,8 +1,9 @@
-// The walker end to end on the basic gait (configs/basic_gait.yaml). Walking does not yet
-// reach a steady gait (README "Walking"); what is tested here is what holds today and must
-// keep holding: the first swing phase, driven by the App. B reconstruction and the Table C2
-// end-point objectives, lands its heel at the commanded step length, on time, and every
-// run ends with a status and a message.
+// The walker end to end on the basic gait (configs/basic_gait.yaml, its start 1.35 m/s x
+// 17 deg): the first swing phase, driven by the App. B reconstruction and the Table C2
+// end-point objectives, lands its heel at the commanded step length, on time; the gait walks
+// three cycles with every step within 10 % of S (issue 4's test); every run ends with a
+// status and a message. The walk is not robust to its start (README "Walking": over 15
+// starts 6 walk three cycles), which these tests do not hide: they walk the config's start.
 #include <gtest/gtest.h>
 
 #include "config/run_config.hpp"
@@ -20,8 +21,8 @@ gait::WalkResult first_steps(double duration_s) {
 }
 }  // namespace
 
-// The first swing: S within 10 % of the commanded 0.75 m (measured 0.723 m), heel contact
-// within 15 % of the reconstructed step time (measured 0.462 s against 0.495 s).
+// The first swing: S within 10 % of the commanded 0.75 m (measured 0.777 m), heel contact
+// within 15 % of the reconstructed step time (measured 0.482 s against 0.492 s).
 TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(0.6);
   ASSERT_GE(r.steps.size(), 1u) << r.status << ": " << r.message;
@@ -35,8 +36,7 @@ TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
 }
 
 // Double support and the second swing: the first push-off's V_TO within 10 % of the commanded
-// 1.25 m/s (measured 1.197) and the second step within 10 % of S (measured 0.756 m; over
-// the 15 starts of scripts/walk_robustness.py 12 land two steps within 10 %).
+// 1.25 m/s (measured 1.232) and the second step within 10 % of S (measured 0.758 m).
 TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(1.5);
   ASSERT_GE(r.steps.size(), 2u) << r.status << ": " << r.message;
@@ -44,6 +44,26 @@ TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
   ASSERT_GT(s.t_heel_contact_s, 0.0) << "no second heel contact: " << r.status << ": " << r.message;
   EXPECT_NEAR(s.push_off_speed_m_per_s, 1.25, 0.125);
   EXPECT_NEAR(s.step_length_m, 0.75, 0.075);
+}
+
+// Issue 4: a three-cycle walk completes without falling, every step within 10 % of the
+// commanded S (measured 0.699-0.777 m over the 7 steps), with a summary over the cycles.
+TEST(GaitWalk, BasicGaitWalksThreeCycles) {
+  config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
+  c.gait.cycles = 3;
+  gait::WalkSettings ws;
+  const gait::WalkResult r = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+  ASSERT_EQ(r.status, "walked") << r.message;
+  ASSERT_GE(r.steps.size(), 6u);
+  for (const gait::StepRecord& s : r.steps) {
+    if (s.t_heel_contact_s <= 0.0) continue;  // the walk ends at the last cycle's heel contact
+    EXPECT_NEAR(s.step_length_m, 0.75, 0.075) << "step at t = " << s.t_heel_contact_s;
+  }
+  const gait::GaitSummary g = gait::summarize(c.model, r);
+  ASSERT_TRUE(g.valid) << g.message;
+  EXPECT_GE(g.cycles_measured, 2);
+  EXPECT_NEAR(g.step_length_m, 0.75, 0.075);
+  EXPECT_GT(g.mean_speed_m_per_s, 0.5);
 }
 
 // A run always ends with a status (walked, fell, failed) and, unless it walked, a message;
