@@ -9,7 +9,7 @@
 # within 10 % of S) and falls on the 21st step. The start is the one of the 15 starts of
 # scripts/walk_robustness.py (1.15-1.35 m/s x 13-17 deg) that walks furthest; the paper does
 # not give its initial state. Over the 15 starts the mean is 4.4 good steps in a row and 6
-# walk 3 cycles or more: the gait is not yet robust (README "Walking").
+# land 7 steps or more: the gait is not yet robust (README "Walking").
 controller:
   type: qdmc
   sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)

@@ -29,8 +29,8 @@ initial_state:
   posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
   walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
     stance_leg: right
-    speed: 1.25
-    stance_leg_angle: 15
+    speed: 1.35               # m/s: the basic gait's start
+    stance_leg_angle: 17      # deg
     swing_thigh_angle: -15
     swing_knee_flexion: 40
     swing_knee_flexion_rate: 3

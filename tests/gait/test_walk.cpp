@@ -3,7 +3,7 @@
 // end-point objectives, lands its heel at the commanded step length, on time; the gait walks
 // three cycles with every step within 10 % of S (issue 4's test); every run ends with a
 // status and a message. The walk is not robust to its start (README "Walking": over 15
-// starts 6 walk three cycles), which these tests do not hide: they walk the config's start.
+// starts 6 land 7 steps or more), which these tests do not hide: they walk the config's start.
 #include <gtest/gtest.h>
 
 #include "config/run_config.hpp"
