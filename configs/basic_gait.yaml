@@ -5,11 +5,11 @@
 #
 #   build/biped simulate configs/basic_gait.yaml --json
 #
-# Status (see README "Walking"): from this start the controller walks 9 cycles (20 steps
-# within 10 % of S) and falls on the 21st step. The start is the one of the 15 starts of
-# scripts/walk_robustness.py (1.15-1.35 m/s x 13-17 deg) that walks furthest; the paper does
-# not give its initial state. Over the 15 starts the mean is 4.4 good steps in a row and 6
-# land 7 steps or more: the gait is not yet robust (README "Walking").
+# Status (see README "Walking"): from this start the controller walks all 10 cycles. It is
+# one of the two of 49 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py) that do
+# at this build, and did so in 2 of 4 rounding-level variants (the closed loop is chaotic);
+# over the 49 starts 28-30 land 7 steps or more, 2-6 walk all 10 cycles. The paper does not
+# give its initial state.
 controller:
   type: qdmc
   sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
@@ -22,12 +22,20 @@ controller:
   # the body instead of a clock set at toe-off (the femur reference, from S, is unchanged)
   replan_swing: true
   push_off_min_horizon: 2    # samples: double support ends by the clock, its end point is held 2 ahead
+  # Not in the paper (README "Walking", session 4): Eq. 16's limits on the stance feet's
+  # normal forces off (late in a swing the free response rolls the stance foot onto its ball,
+  # as a human heel rises, and the limits then make the QP tip the foot in one sample), and
+  # the stance ankle's torque restarted from zero at toe-off (App. B's pendulum about the
+  # stance ankle has no ankle moment; held from the push-off, no objective removes it and its
+  # CoP ahead of the ankle brakes the body all swing).
+  stance_force_limits: false
+  relax_stance_ankle_at_toe_off: true
 initial_state:
   posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
   walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
     stance_leg: right
-    speed: 1.35               # m/s (15-start grid: 1.15-1.35; this one walks furthest)
-    stance_leg_angle: 17      # deg (grid 13-17)
+    speed: 1.35               # m/s (see the status above)
+    stance_leg_angle: 15      # deg
     swing_thigh_angle: -15
     swing_knee_flexion: 40
     swing_knee_flexion_rate: 3
@@ -50,3 +58,13 @@ gait:
   back_knee_weight: 100              # γ per rad
   stance_foot_flat_weight: 100       # γ per rad
   swing_ankle_weight: 100            # γ per rad (reference: swing_ankle_at_contact, 0°)
+  # Table C2's push-off objectives and one more, not in the paper: the CoM's velocity along
+  # the front leg (from its ankle) held at 0 through double support, at the weight of Table
+  # C2's push-off objectives. App. B plans the swing as the CoM on a circle about that ankle;
+  # without it the push-off launches the body along the leg (flights of 0.15-0.24 s seen).
+  push_off:
+    objectives:
+      - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}
+      - {output: front_knee_flexion, reference: 20, weight: 100, type: end_point}
+      - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
+      - {output: front_com_radial_velocity, reference: 0, weight: 100, type: continuous}

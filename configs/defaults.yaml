@@ -218,6 +218,8 @@ controller:
   back_ball_force_limit: true    # in double support limit the back ball (it lifts at toe-off)
   push_off_on_ball: true     # double support: linearize with the back heel off the ground
   relax_swing_leg_at_toe_off: true   # the swing leg's torques restart from zero at toe-off
+  relax_stance_ankle_at_toe_off: false  # not in the paper: the stance ankle's too (App. B's
+                             # pendulum has no ankle moment); false: it holds the push-off's
   step_response: linearized  # swing phase: linearized (the paper: S_i from the linearization at
                              # x(k)) or nonlinear (runs with each input stepped by step_response_delta)
   push_off_step_response: linearized   # the same in double support
@@ -237,6 +239,9 @@ controller:
   swing_ends_at_rest: true   # the swing ends when a swing-foot point comes to rest in front of the
                              # stance foot (Sect. 2.1: "reaches zero velocity"); false: at its first
                              # touch-down there (a sliding brush then ends the step)
+  double_support_ends_at_toe_off: false  # true: double support ends when the back toe leaves the
+                             # ground (Sect. 2.1), at the latest at twice its planned duration;
+                             # false: also when its planned duration is over
   clearance:                 # swing-foot clearance limit (not in Table C2)
     height: 0.01             # m: heel and ball at least this high ...
     start_fraction: 0.15     # ... from this fraction of the planned swing ...

@@ -25,12 +25,14 @@ controller:
   # the body instead of a clock set at toe-off (the femur reference, from S, is unchanged)
   replan_swing: true
   push_off_min_horizon: 2    # samples: double support ends by the clock, its end point is held 2 ahead
+  stance_force_limits: false            # as configs/basic_gait.yaml (session 4)
+  relax_stance_ankle_at_toe_off: true   # as configs/basic_gait.yaml
 initial_state:
   posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
   walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
     stance_leg: right
     speed: 1.35               # m/s: the basic gait's start
-    stance_leg_angle: 17      # deg
+    stance_leg_angle: 15      # deg
     swing_thigh_angle: -15
     swing_knee_flexion: 40
     swing_knee_flexion_rate: 3
@@ -53,3 +55,9 @@ gait:
   back_knee_weight: 100              # γ per rad
   stance_foot_flat_weight: 100       # γ per rad
   swing_ankle_weight: 100            # γ per rad (reference: swing_ankle_at_contact, 0°)
+  push_off:                          # as configs/basic_gait.yaml: Table C2 + the radial velocity
+    objectives:
+      - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}
+      - {output: front_knee_flexion, reference: 20, weight: 100, type: end_point}
+      - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
+      - {output: front_com_radial_velocity, reference: 0, weight: 100, type: continuous}

@@ -184,6 +184,9 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.field("back_ball_force_limit", c.back_ball_force_limit, "in double support limit the back ball");
   v.field("push_off_on_ball", c.push_off_on_ball,
           "double support: linearize with the back heel off the ground (foot pivoting on its ball)");
+  v.field("relax_stance_ankle_at_toe_off", c.relax_stance_ankle_at_toe_off,
+          "not in the paper: the stance ankle's torque restarts from zero at toe-off (App. B's pendulum "
+          "has no ankle moment); false: it holds the push-off's");
   v.field("relax_swing_leg_at_toe_off", c.relax_swing_leg_at_toe_off,
           "the swing leg's torques restart from zero at toe-off");
   v.choice("step_response", c.step_response,
@@ -216,6 +219,9 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.field("swing_ends_at_rest", c.swing_ends_at_rest,
           "the swing ends when a swing-foot point comes to rest in front of the stance foot (the paper's "
           "Sect. 2.1: zero velocity); false: at its first touch-down there");
+  v.field("double_support_ends_at_toe_off", c.double_support_ends_at_toe_off,
+          "double support ends when the back toe leaves the ground (the paper's Sect. 2.1), at the latest "
+          "at twice its planned duration; false: also when its planned duration is over");
   v.field("replan_swing", c.replan_swing_every_sample,
           "re-run App. B at every swing sample from the current CoM state (the swing's end follows the body)");
   v.section_fn("clearance", "swing-foot clearance limit (not in Table C2; gait_spec.hpp)", [&](auto& v) {

@@ -149,6 +149,11 @@ struct ControllerSpec {
   bool back_ball_force_limit = true;   // in double support limit the back ball's force (it lifts off at toe-off)
   bool push_off_on_ball = true;  // double support: linearize with the back heel off the ground
   bool relax_swing_leg_at_toe_off = true;  // the swing leg's torques restart from zero at toe-off
+  // Not in the paper: the stance ankle's torque restarts from zero at toe-off too, instead of
+  // holding the front ankle's push-off torque into the swing (where no objective asks for
+  // it, so no move removes it and its CoP ahead of the ankle brakes the body all swing). App.
+  // B plans the swing as an inverted pendulum about the stance ankle with no ankle moment.
+  bool relax_stance_ankle_at_toe_off = false;
   // Re-plan the swing's end at every sample (not in the paper, which reconstructs at the
   // start of each phase): App. B run again from the current CoM state gives the time still
   // needed to reach the heel-contact angle, so the end point follows the body's actual
@@ -204,6 +209,13 @@ struct ControllerSpec {
   // foot's arc) leaves the swing going, and while the swing foot touches, it is linearized
   // in the air (as it is planned).
   bool swing_ends_at_rest = true;
+  // When double support ends. false: at the back toe's lift-off or when its planned duration
+  // (gait.double_support_time) is over, whichever comes first — the clock usually, with the
+  // back ball still on the ground. true (the paper's Sect. 2.1: "the end of the
+  // double-support phase is defined as the moment at which the toe of the back leg leaves the
+  // ground"): at the lift-off only; past its planned duration the push-off's end point is held
+  // the minimum horizon ahead, and at twice the planned duration the clock ends it anyway.
+  bool double_support_ends_at_toe_off = false;
   // Not in the paper: in the swing phase the prediction (free response y*) lets the swing
   // foot pass through the ground, as the linearization (swing foot in the air) does. With
   // the torques held the free response lands the foot within the horizon from early in the

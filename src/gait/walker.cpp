@@ -440,7 +440,8 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       res.steps.back().t_stick_s = st.s.t_s;
     if (!stuck && phase == Phase::kDoubleSupport) {
       const bool back_off = !foot_in_contact(st.s, swing);
-      if (back_off || samples_in_phase >= planned_samples) {
+      const int clock_samples = ctrl.double_support_ends_at_toe_off ? 2 * planned_samples : planned_samples;
+      if (back_off || samples_in_phase >= clock_samples) {
         if (!res.steps.empty()) {
           res.steps.back().t_next_toe_off_s = st.s.t_s;
           res.steps.back().complete = true;
@@ -450,6 +451,11 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
           const auto& act = bp.actuated_joints();
           for (std::size_t i = 0; i < act.size(); ++i)
             if (act[i] / 3 == swing) u[static_cast<int>(i)] = 0.0;
+        }
+        if (ctrl.relax_stance_ankle_at_toe_off) {
+          const auto& act = bp.actuated_joints();
+          for (std::size_t i = 0; i < act.size(); ++i)
+            if (act[i] == 3 * stance + 2) u[static_cast<int>(i)] = 0.0;
         }
       }
     }

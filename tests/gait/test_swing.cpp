@@ -1,6 +1,7 @@
 // The swing-phase options of issue 4's short steps (README "Walking", the swing leg lagging
 // its plan): from the fast start (1.35 m/s, 15°), when the swing ends at the swing foot's
-// first touch-down (controller.swing_ends_at_rest false), the basic gait's first heel lands
+// first touch-down (controller.swing_ends_at_rest false) and with the stance feet's force
+// limits on (session 3's basic gait), the first heel lands
 // early and short, at the bottom of the foot's arc just after the clearance window (0.324 s
 // of the planned 0.455 s, S 0.39 m). Each option keeps the foot up past that point. The
 // paper's phase rule (the swing ends when a swing-foot point comes to rest) lets that brush
@@ -20,6 +21,7 @@ gait::WalkResult first_swing(const std::function<void(gait::ControllerSpec&)>& o
   c.initial.walking.speed_m_per_s = 1.35;
   c.initial.walking.stance_leg_angle_rad = 15.0 * M_PI / 180.0;
   c.controller.qdmc.swing_ends_at_rest = false;
+  c.controller.qdmc.stance_force_limits = true;  // session 3's basic gait, where this was measured
   option(c.controller.qdmc);
   gait::WalkSettings ws;
   ws.max_duration_s = 0.55;
