@@ -168,10 +168,32 @@ def speed_to_last_contact(h5path, run):
     return (float((x[k] - x[0]) / (t[k] - t[0])), float(t[k])) if t[k] > t[0] else None
 
 
+# A walk is called cyclic when it walked all its cycles and its steps after the first two
+# repeat: every step time within STEADY_T_S of their mean and every step length within
+# STEADY_S_M (the paper: "a symmetric cyclic gait is generated within one step").
+STEADY_T_S = 0.03
+STEADY_S_M = 0.03
+
+
+def steadiness(run):
+    """(steady, text) of the landed steps after the first two (the walk's last, which ends it, included)."""
+    st = landed_steps(run)[2:]
+    if len(st) < 4:
+        return False, "too few steps"
+    T = [s["t_heel_contact"] - s["t_toe_off"] for s in st]
+    S = [s["step_length"] for s in st]
+    dT = max(abs(t - np.mean(T)) for t in T)
+    dS = max(abs(x - np.mean(S)) for x in S)
+    return dT <= STEADY_T_S and dS <= STEADY_S_M, f"T {min(T):.2f}-{max(T):.2f} s, S {min(S):.2f}-{max(S):.2f} m per step"
+
+
 def value_of(key, run):
     """The biped's value of one quantity; (value, text) with text for qualitative ones."""
     if key == "cyclic":
-        return None, ("yes" if run["status"] == "walked" else "no")
+        if run["status"] != "walked":
+            return None, "no"
+        steady, text = steadiness(run)
+        return None, ("yes" if steady else f"no: walked all cycles, not steady ({text})")
     if key == "symmetric_T":
         m = step_means(run)
         if m["T_right"] is None or m["T_left"] is None:
@@ -219,7 +241,7 @@ def value_of(key, run):
 
 def qualitative_ok(key, run):
     if key == "cyclic":
-        return run["status"] == "walked"
+        return run["status"] == "walked" and steadiness(run)[0]
     if key == "symmetric_T":
         m = step_means(run)
         return m["T_right"] is not None and m["T_left"] is not None and abs(m["T_right"] - m["T_left"]) <= 0.02

@@ -26,9 +26,17 @@ import reproduce as R  # noqa: E402
 EXP = next(e for e in R.EXPERIMENTS if e["name"] == "basic_gait")
 
 
+def steady_steps(n=8, T=0.42, S=0.75):
+    out, t = [], 0.0
+    for i in range(n):
+        out.append(step("left" if i % 2 == 0 else "right", t, t + T, S, 1.25))
+        t += T + 0.17
+    return out
+
+
 def walked(**kw):
     run = {"status": "walked", "message": "", "t_end": 12.0, "cycles": 10, "cycles_measured": 9,
-           "steps_detail": [], "mean_speed": 1.28, "step_length": 0.75, "push_off_speed": 1.25,
+           "steps_detail": steady_steps(), "mean_speed": 1.28, "step_length": 0.75, "push_off_speed": 1.25,
            "step_time": 0.42, "E_m": 1.79, "work_positive": 216.0, "work_negative": -164.0}
     run.update(kw)
     return run
@@ -49,6 +57,13 @@ class Statuses(unittest.TestCase):
         self.assertEqual(rows["step time T"][5], "reproduced (within 10 %)")
         self.assertEqual(rows["cyclic gait"][5], "reproduced")
         self.assertEqual(rows["positive work per cycle"][3], "216.0 J")
+
+    def test_a_walk_that_is_not_steady_is_not_cyclic(self):
+        st = steady_steps()
+        st[5] = step(st[5]["swing"], st[5]["t_toe_off"], st[5]["t_toe_off"] + 0.55, 0.75, 1.25)  # one slow swing
+        rows = self.rows(walked(steps_detail=st))
+        self.assertEqual(rows["cyclic gait"][5], "differs")
+        self.assertIn("not steady (T 0.42-0.55 s", rows["cyclic gait"][3])
 
     def test_walked_outside_ten_percent_differs(self):
         rows = self.rows(walked(mean_speed=1.0))
