@@ -5,14 +5,15 @@
 #
 #   build/biped simulate configs/basic_gait.yaml --json
 #
-# Status (see README "Walking"): from this start the controller walks all 10 cycles. It is
-# one of the two of 49 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py) that do
-# at this build, and did so in 2 of 4 rounding-level variants (the closed loop is chaotic);
-# over the 49 starts 28-30 land 7 steps or more, 2-6 walk all 10 cycles. The paper does not
-# give its initial state.
+# Status (see README "Walking"): from this start the controller walks all 10 cycles, as it
+# does from 19-21 of 49 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py; the range
+# over rounding-level variants: the closed loop is chaotic), this one among them in every
+# variant. The start is the project's default walking start (defaults.yaml); the paper does
+# not give its initial state.
 controller:
   type: qdmc
-  sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
+  sample_time: 0.015         # s (not given by the paper): README "Walking", 49 starts: 0.01 4.0, 0.015 9.7-10.0,
+                             # 0.02 7.8-8.0, 0.025 8.7, 0.03 6.5-7.9, 0.035 3.2 good steps in a row
   # λ, Eq. 11b (not given by the paper). In double support the back leg's hip and knee get
   # 0.3: the paper's Table 2 has the back hip and knee doing half of the push-off's positive
   # work (17 + 17 of 71 J), which at λ = 1 never pays against the CoM-speed objective.
@@ -34,7 +35,7 @@ initial_state:
   posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
   walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
     stance_leg: right
-    speed: 1.35               # m/s (see the status above)
+    speed: 1.25               # m/s (see the status above)
     stance_leg_angle: 15      # deg
     swing_thigh_angle: -15
     swing_knee_flexion: 40

@@ -15,7 +15,8 @@ joints:                      # CHANGED
     damping: 0.88            # N m s/rad
 controller:
   type: qdmc
-  sample_time: 0.03          # s (not given by the paper; see src/gait/gait_spec.hpp)
+  sample_time: 0.015         # s (not given by the paper): README "Walking", 49 starts: 0.01 4.0, 0.015 9.7-10.0,
+                             # 0.02 7.8-8.0, 0.025 8.7, 0.03 6.5-7.9, 0.035 3.2 good steps in a row
   # λ, Eq. 11b (not given by the paper). In double support the back leg's hip and knee get
   # 0.3: the paper's Table 2 has the back hip and knee doing half of the push-off's positive
   # work (17 + 17 of 71 J), which at λ = 1 never pays against the CoM-speed objective.
@@ -31,7 +32,7 @@ initial_state:
   posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
   walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
     stance_leg: right
-    speed: 1.35               # m/s: the basic gait's start
+    speed: 1.25               # m/s: the basic gait's start
     stance_leg_angle: 15      # deg
     swing_thigh_angle: -15
     swing_knee_flexion: 40

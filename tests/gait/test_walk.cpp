@@ -1,9 +1,10 @@
-// The walker end to end on the basic gait (configs/basic_gait.yaml, its start 1.35 m/s x
-// 17 deg): the first swing phase, driven by the App. B reconstruction and the Table C2
-// end-point objectives, lands its heel at the commanded step length, on time; the gait walks
-// three cycles with every step within 10 % of S (issue 4's test); every run ends with a
-// status and a message. The walk is not robust to its start (README "Walking": over 15
-// starts 6 land 7 steps or more), which these tests do not hide: they walk the config's start.
+// The walker end to end on the basic gait (configs/basic_gait.yaml: its start 1.25 m/s x
+// 15 deg, sample time 0.015 s): the first swing phase, driven by the App. B reconstruction
+// and the Table C2 end-point objectives, lands its heel at the commanded step length, on
+// time; the gait walks three cycles with every step within 10 % of S (issue 4's test);
+// every run ends with a status and a message. The walk is not robust to its start (README
+// "Walking": 19-21 of 49 starts walk all 10 cycles), which these tests do not hide: they
+// walk the config's start.
 #include <gtest/gtest.h>
 
 #include "config/run_config.hpp"
@@ -21,8 +22,8 @@ gait::WalkResult first_steps(double duration_s) {
 }
 }  // namespace
 
-// The first swing: S within 10 % of the commanded 0.75 m (measured 0.777 m), heel contact
-// within 15 % of the reconstructed step time (measured 0.482 s against 0.492 s).
+// The first swing: S within 10 % of the commanded 0.75 m (measured 0.780 m), heel contact
+// within 15 % of the reconstructed step time (measured 0.517 s against 0.495 s).
 TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(0.6);
   ASSERT_GE(r.steps.size(), 1u) << r.status << ": " << r.message;
@@ -35,9 +36,9 @@ TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   EXPECT_LT(s.planned_step_time_s, 0.6);
 }
 
-// Double support and the second swing: the second step within 10 % of S (measured 0.728 m)
-// after the first push-off (V_TO measured 1.120 m/s against 1.25, a transient from the start;
-// the three-cycle test below checks V_TO over the walk).
+// Double support and the second swing: the second step within 10 % of S (measured 0.726 m)
+// after the first push-off (V_TO measured 1.248 m/s against 1.25; at the sample time 0.03 s
+// 1.120, a transient from the start: the three-cycle test below checks V_TO over the walk).
 TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(1.5);
   ASSERT_GE(r.steps.size(), 2u) << r.status << ": " << r.message;
@@ -48,8 +49,8 @@ TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
 }
 
 // Issue 4: a three-cycle walk completes without falling, every step within 10 % of the
-// commanded S (measured 0.728-0.767 m over the 8 steps) and the push-offs after the first
-// within 10 % of the commanded V_TO on average (measured 1.19 m/s), with a summary over the
+// commanded S (measured 0.707-0.780 m over the 8 steps) and the push-offs after the first
+// within 10 % of the commanded V_TO on average (measured 1.24 m/s), with a summary over the
 // cycles.
 TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
@@ -95,8 +96,8 @@ gait::WalkResult basic_walk(const std::function<void(config::RunConfig&)>& edit,
 }  // namespace
 
 // controller.relax_stance_ankle_at_toe_off: the first toe-off's stance ankle does not carry
-// the push-off's torque into the swing (measured at the first swing sample: -17.8 N m with
-// it, -41.7 N m without, from -22.3 N m held); the walks are identical up to that toe-off.
+// the push-off's torque into the swing (measured at the first swing sample: +10.5 N m with
+// it, -33.0 N m without, from -27.5 N m held); the walks are identical up to that toe-off.
 TEST(GaitWalk, RelaxedStanceAnkleRestartsFromZeroAtToeOff) {
   auto with = [](bool on) {
     return basic_walk([on](config::RunConfig& c) { c.controller.qdmc.relax_stance_ankle_at_toe_off = on; }, 0.75);
@@ -114,7 +115,9 @@ TEST(GaitWalk, RelaxedStanceAnkleRestartsFromZeroAtToeOff) {
 
 // controller.double_support_ends_at_toe_off: every double support ends with the back foot
 // off the ground, or at twice its planned duration; without it (the clock) some end with the
-// back ball still on the ground.
+// back ball still on the ground. At the sample time 0.03 s (session 3's), where the clock
+// does end them so; at 0.015 s the planned 0.17 s round up to 0.18 s and the back toe has
+// left by then in these steps.
 TEST(GaitWalk, DoubleSupportEndsAtTheBackToesLiftOff) {
   auto back_on_ground_at_end = [](const gait::WalkResult& r, const gait::StepRecord& s) {
     const auto& mode = r.trajectory.contact_mode[sample_at(r.trajectory, s.t_next_toe_off_s)];
@@ -123,7 +126,10 @@ TEST(GaitWalk, DoubleSupportEndsAtTheBackToesLiftOff) {
   };
   const double planned_s = 0.17;
   const gait::WalkResult on =
-      basic_walk([](config::RunConfig& c) { c.controller.qdmc.double_support_ends_at_toe_off = true; }, 2.5);
+      basic_walk([](config::RunConfig& c) {
+        c.controller.qdmc.double_support_ends_at_toe_off = true;
+        c.controller.qdmc.sample_time_s = 0.03;
+      }, 2.5);
   int complete = 0;
   for (const gait::StepRecord& s : on.steps) {
     if (!s.complete) continue;
@@ -131,7 +137,7 @@ TEST(GaitWalk, DoubleSupportEndsAtTheBackToesLiftOff) {
     if (back_on_ground_at_end(on, s)) EXPECT_GE(s.t_next_toe_off_s - s.t_heel_contact_s, 2 * planned_s);
   }
   EXPECT_GE(complete, 2);
-  const gait::WalkResult off = basic_walk([](config::RunConfig&) {}, 2.5);
+  const gait::WalkResult off = basic_walk([](config::RunConfig& c) { c.controller.qdmc.sample_time_s = 0.03; }, 2.5);
   int on_ground = 0;
   for (const gait::StepRecord& s : off.steps)
     if (s.complete && back_on_ground_at_end(off, s)) ++on_ground;
