@@ -9,8 +9,10 @@
 #    from scratch on 2 cores; 3. the default run: the passive drop (configs/passive_drop.yaml)
 #    written to output/passive_drop.h5, its summary printed (well under a second); 4. the
 #    paper's basic gait (configs/basic_gait.yaml) by the QDMC walker into
-#    output/basic_gait.h5 (about a second; README "Walking": today the biped lands four steps
-#    and falls), and its figures by scripts/plot_gait.py into output/.
+#    output/basic_gait.h5 (about 5 s; README "Walking": it walks its 10 cycles), and its
+#    figures by scripts/plot_gait.py into output/; 5. the small sweep (sweeps/small.yaml, 30
+#    walks of 4 cycles over all cores, about 30 s on 2) into output/small.h5 (started afresh),
+#    `biped analyze` on it and its Figs. 15-18 by scripts/plot_sweep.py into output/.
 # Exit code: 1 if the build fails or a run fails numerically, 2 on bad input; a walk that
 # ends with status "fell" is a result (printed), not a failure of this script.
 set -euo pipefail
@@ -50,4 +52,17 @@ if /usr/bin/python3 -c 'import numpy, h5py, matplotlib' 2>/dev/null; then
     && echo "run: figures output/basic_gait_*.png, report output/basic_gait_report.txt"
 fi
 if h5dump -a /runs/0/summary/status output/basic_gait.h5 2>/dev/null | grep -q '"failed"'; then exit 1; fi
+
+# 5. the small sweep (Sect. 3.3.2's analysis on a 6 x 5 grid)
+rm -f output/small.h5 output/small.h5.journal
+echo "run: build/biped sweep sweeps/small.yaml -o output/small.h5 --threads $(nproc)"
+src=0  # exit 1 = some points fell or failed: results, stored with their status
+build/biped sweep sweeps/small.yaml -o output/small.h5 --threads "$(nproc)" || src=$?
+if [ "$src" -eq 2 ] || [ ! -f output/small.h5 ]; then exit "${src/#0/1}"; fi
+echo "run: build/biped analyze output/small.h5"
+build/biped analyze output/small.h5
+if /usr/bin/python3 -c 'import numpy, h5py, matplotlib' 2>/dev/null; then
+  echo "run: /usr/bin/python3 scripts/plot_sweep.py output/small.h5"
+  /usr/bin/python3 scripts/plot_sweep.py output/small.h5
+fi
 exit 0
