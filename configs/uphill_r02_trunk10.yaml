@@ -43,16 +43,18 @@ gait:
   double_support_time: 0.17  # s
   trunk_angle: 10            # deg, forward lean: CHANGED (Sect. 3.3.1)
   cycles: 10
-  # Three objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
+  # Two objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
   # defaults), each at the weight of Table C2's objectives of its phase: the back knee flexed
   # at the end of double support (human toe-off ≈ 40°), without which the swing starts with
-  # the toe on the ground; the stance foot kept flat in the swing phase (as the paper's model
-  # does), without which the stance ankle becomes a lever for the swing objectives; and the
-  # swing ankle at App. B's posture (0°) at heel contact, without which the controller holds
-  # it dorsiflexed and the foot lands at 45° and slaps down.
+  # the toe on the ground; and the swing ankle at App. B's posture (0°) at heel contact,
+  # without which the controller holds it dorsiflexed and the foot lands at 45° and slaps
+  # down. A third, the stance foot kept flat in the swing phase (sessions 2-3: without it the
+  # stance ankle became a lever for the swing objectives), is off since session 4: with the
+  # stance ankle restarted from zero at toe-off it only shortens the walks (49 starts: 9.7-10.0
+  # good steps with it at γ 100, 12.3-13.1 without).
   back_knee_flexion_at_toe_off: 35   # deg
   back_knee_weight: 100              # γ per rad
-  stance_foot_flat_weight: 100       # γ per rad
+  stance_foot_flat_weight: 0         # γ per rad: off since session 4 (README "Walking")
   swing_ankle_weight: 100            # γ per rad (reference: swing_ankle_at_contact, 0°)
   push_off:                          # as configs/basic_gait.yaml: Table C2 + the radial velocity
     objectives:

@@ -3,7 +3,7 @@
 // and the Table C2 end-point objectives, lands its heel at the commanded step length, on
 // time; the gait walks three cycles with every step within 10 % of S (issue 4's test);
 // every run ends with a status and a message. The walk is not robust to its start (README
-// "Walking": 19-21 of 49 starts walk all 10 cycles), which these tests do not hide: they
+// "Walking": 24-27 of 49 starts walk all 10 cycles), which these tests do not hide: they
 // walk the config's start.
 #include <gtest/gtest.h>
 
@@ -22,8 +22,8 @@ gait::WalkResult first_steps(double duration_s) {
 }
 }  // namespace
 
-// The first swing: S within 10 % of the commanded 0.75 m (measured 0.780 m), heel contact
-// within 15 % of the reconstructed step time (measured 0.517 s against 0.495 s).
+// The first swing: S within 10 % of the commanded 0.75 m (measured 0.777 m), heel contact
+// within 15 % of the reconstructed step time (measured 0.516 s against 0.495 s).
 TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(0.6);
   ASSERT_GE(r.steps.size(), 1u) << r.status << ": " << r.message;
@@ -36,8 +36,8 @@ TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   EXPECT_LT(s.planned_step_time_s, 0.6);
 }
 
-// Double support and the second swing: the second step within 10 % of S (measured 0.726 m)
-// after the first push-off (V_TO measured 1.248 m/s against 1.25; at the sample time 0.03 s
+// Double support and the second swing: the second step within 10 % of S (measured 0.727 m)
+// after the first push-off (V_TO measured 1.203 m/s against 1.25; at the sample time 0.03 s
 // 1.120, a transient from the start: the three-cycle test below checks V_TO over the walk).
 TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(1.5);
@@ -49,8 +49,8 @@ TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
 }
 
 // Issue 4: a three-cycle walk completes without falling, every step within 10 % of the
-// commanded S (measured 0.707-0.780 m over the 8 steps) and the push-offs after the first
-// within 10 % of the commanded V_TO on average (measured 1.24 m/s), with a summary over the
+// commanded S (measured 0.711-0.777 m over the 8 steps) and the push-offs after the first
+// within 10 % of the commanded V_TO on average (measured 1.23 m/s), with a summary over the
 // cycles.
 TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
@@ -97,10 +97,17 @@ gait::WalkResult basic_walk(const std::function<void(config::RunConfig&)>& edit,
 
 // controller.relax_stance_ankle_at_toe_off: the first toe-off's stance ankle does not carry
 // the push-off's torque into the swing (measured at the first swing sample: +10.5 N m with
-// it, -33.0 N m without, from -27.5 N m held); the walks are identical up to that toe-off.
+// it, -33.0 N m without, from -27.5 N m held, with the stance-foot-flat objective of sessions
+// 2-3 at γ 100; without it the push-off leaves only -6.5 N m); the walks are identical up to
+// that toe-off.
 TEST(GaitWalk, RelaxedStanceAnkleRestartsFromZeroAtToeOff) {
   auto with = [](bool on) {
-    return basic_walk([on](config::RunConfig& c) { c.controller.qdmc.relax_stance_ankle_at_toe_off = on; }, 0.75);
+    return basic_walk(
+        [on](config::RunConfig& c) {
+          c.controller.qdmc.relax_stance_ankle_at_toe_off = on;
+          c.gait.stance_foot_flat_weight = 100.0;  // where the push-off leaves a large ankle torque
+        },
+        0.75);
   };
   const gait::WalkResult a = with(true), b = with(false);
   ASSERT_GE(a.steps.size(), 2u);
