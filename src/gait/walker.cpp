@@ -392,20 +392,20 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       for (int e = 0; e < ev.count; ++e) {
         const auto& x = ev.events[e];
         const int side = (x.point == model::kHeelL || x.point == model::kBallL) ? model::kLeft : model::kRight;
-        const bool ends_swing = ctrl.swing_ends_at_rest
-                                    ? (x.to == ContactMode::kStick || x.from == ContactMode::kAir)
-                                    : x.from == ContactMode::kAir;
-        if (phase == Phase::kSwing && side == swing && ends_swing && !heel_contact) {
+        const bool touches_down = x.from == ContactMode::kAir;
+        const bool comes_to_rest = x.to == ContactMode::kStick;
+        if (phase == Phase::kSwing && side == swing && !heel_contact &&
+            (touches_down || (ctrl.swing_ends_at_rest && comes_to_rest))) {
           // a touch-down ends the swing only in front of the stance foot: a toe that brushes
           // the ground behind it (foot clearance) is a scuff and the swing goes on
           const model::VecQd q = st.s.x.head<kNq>();
           const double x_heel_sw = model::contact_point_position(m, q, model::heel_of(swing)).x();
           const double x_ball_st = model::contact_point_position(m, q, model::ball_of(stance)).x();
           if (x_heel_sw <= x_ball_st) {
-            if (x.from == ContactMode::kAir) ++res.scuffs;
+            if (touches_down) ++res.scuffs;
             continue;
           }
-          if (ctrl.swing_ends_at_rest && x.from == ContactMode::kAir && x.to != ContactMode::kStick) {
+          if (ctrl.swing_ends_at_rest && !comes_to_rest) {
             ++res.brushes;  // touched down sliding: the swing goes on until a point rests
             continue;
           }
@@ -447,16 +447,12 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
           res.steps.back().complete = true;
         }
         if (!begin_swing()) break;
-        if (ctrl.relax_swing_leg_at_toe_off) {
-          const auto& act = bp.actuated_joints();
-          for (std::size_t i = 0; i < act.size(); ++i)
-            if (act[i] / 3 == swing) u[static_cast<int>(i)] = 0.0;
-        }
-        if (ctrl.relax_stance_ankle_at_toe_off) {
-          const auto& act = bp.actuated_joints();
-          for (std::size_t i = 0; i < act.size(); ++i)
-            if (act[i] == 3 * stance + 2) u[static_cast<int>(i)] = 0.0;
-        }
+        // torques that restart from zero in the new swing instead of being held as u(k-1)
+        const auto& act = bp.actuated_joints();
+        for (std::size_t i = 0; i < act.size(); ++i)
+          if ((ctrl.relax_swing_leg_at_toe_off && act[i] / 3 == swing) ||
+              (ctrl.relax_stance_ankle_at_toe_off && act[i] == model::joint_of(stance, 2)))
+            u[static_cast<int>(i)] = 0.0;
       }
     }
     const std::string fell = fall_check(m, st.s, settings);

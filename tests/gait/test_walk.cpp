@@ -6,6 +6,7 @@
 // "Walking": 24-27 of 49 starts walk all 10 cycles), which these tests do not hide: they
 // walk the config's start.
 #include <gtest/gtest.h>
+#include <functional>
 
 #include "config/run_config.hpp"
 #include "gait/summary.hpp"
@@ -14,11 +15,25 @@
 using namespace biped;
 
 namespace {
-gait::WalkResult first_steps(double duration_s) {
-  const config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
+config::RunConfig basic_config() {
+  return config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
+}
+gait::WalkResult walk_for(const config::RunConfig& c, double duration_s) {
   gait::WalkSettings ws;
   ws.max_duration_s = duration_s;
   return gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+}
+gait::WalkResult first_steps(double duration_s) { return walk_for(basic_config(), duration_s); }
+gait::WalkResult basic_walk(const std::function<void(config::RunConfig&)>& edit, double duration_s) {
+  config::RunConfig c = basic_config();
+  edit(c);
+  return walk_for(c, duration_s);
+}
+// The trajectory's recorded sample at or after t.
+std::size_t sample_at(const plant::Trajectory& tr, double t) {
+  std::size_t i = 0;
+  while (i + 1 < tr.time_s.size() && tr.time_s[i] < t - 1e-9) ++i;
+  return i;
 }
 }  // namespace
 
@@ -53,10 +68,9 @@ TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
 // within 10 % of the commanded V_TO on average (measured 1.23 m/s), with a summary over the
 // cycles.
 TEST(GaitWalk, BasicGaitWalksThreeCycles) {
-  config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
+  config::RunConfig c = basic_config();
   c.gait.cycles = 3;
-  gait::WalkSettings ws;
-  const gait::WalkResult r = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+  const gait::WalkResult r = walk_for(c, gait::WalkSettings{}.max_duration_s);
   ASSERT_EQ(r.status, "walked") << r.message;
   ASSERT_GE(r.steps.size(), 6u);
   for (const gait::StepRecord& s : r.steps) {
@@ -78,22 +92,6 @@ TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   EXPECT_NEAR(g.step_length_m, 0.75, 0.075);
   EXPECT_GT(g.mean_speed_m_per_s, 0.5);
 }
-
-namespace {
-// The trajectory's recorded sample at or after t.
-std::size_t sample_at(const plant::Trajectory& tr, double t) {
-  std::size_t i = 0;
-  while (i + 1 < tr.time_s.size() && tr.time_s[i] < t - 1e-9) ++i;
-  return i;
-}
-gait::WalkResult basic_walk(const std::function<void(config::RunConfig&)>& edit, double duration_s) {
-  config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
-  edit(c);
-  gait::WalkSettings ws;
-  ws.max_duration_s = duration_s;
-  return gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
-}
-}  // namespace
 
 // controller.relax_stance_ankle_at_toe_off: the first toe-off's stance ankle does not carry
 // the push-off's torque into the swing (measured at the first swing sample: +10.5 N m with
