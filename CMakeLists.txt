@@ -90,6 +90,10 @@ if(BIPED_BUILD_TESTS)
                        SKIP_RETURN_CODE 77)
   add_test(NAME ScriptWalkRobustness COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_walk_robustness.py)
   set_tests_properties(ScriptWalkRobustness PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 120)
+  # scripts/swing_report.py: its integrals on a synthetic file, then a one-cycle walk (about 2 s)
+  add_test(NAME ScriptSwingReport COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_swing_report.py)
+  set_tests_properties(ScriptSwingReport PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 120
+                       SKIP_RETURN_CODE 77)
   # the sweep killed 20 times with SIGKILL and resumed (about 40 s; skips without h5py)
   add_test(NAME ScriptKillTrial COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/kill_trial.sh)
   set_tests_properties(ScriptKillTrial PROPERTIES ENVIRONMENT "BIPED=$<TARGET_FILE:biped>" TIMEOUT 300

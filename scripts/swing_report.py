@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""Where a walk's swing time goes: per swing phase (toe-off to the end of the swing), the
+planned step time (App. B's T at toe-off) against the actual one, the CoM's horizontal speed
+at toe-off, at the end of the swing and its mean, and the stance ankle's moments and work.
+
+App. B plans each swing as an inverted pendulum about the stance ankle with no ankle moment.
+A stance-ankle plantar-flexion moment M slows that pendulum by about M / (m l) (m the body
+mass, l the ankle-CoM distance), so this table shows how far the walk departs from App. B's
+assumption and what it costs in time.
+
+Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json]
+
+--skip N: leave out the first N swings from the mean row (default 2: the start's transient).
+Signs as in the HDF5 file (biped's: ankle torque < 0 is plantar flexion). Work is
+integral(moment x joint angular velocity) over the swing, the angular velocity from the
+recorded joint angles (central differences). Exit code 2 on a usage or open error.
+"""
+import json
+import sys
+
+
+def swings(run, np):
+    """One dict per swing phase that ended (toe-off to heel contact / rest)."""
+    t = run["time"][:]
+    u = run["u"][:]
+    passive = run["passive_moment"][:]
+    angle = run["joint_angle"][:]
+    vx = run["com_velocity"][:, 0]
+    rate = np.gradient(angle, t, axis=0)
+    steps = run["steps"]
+    out = []
+    for i in range(len(steps["t_toe_off"])):
+        t0 = float(steps["t_toe_off"][i])
+        t1 = float(steps["t_heel_contact"][i])
+        if not t1 > t0:
+            continue
+        swing_side = int(steps["swing_side"][i])
+        ankle = 3 * (1 - swing_side) + 2  # the stance leg's ankle column
+        m = (t >= t0) & (t < t1)
+        if m.sum() < 2:
+            continue
+        dt = np.diff(t[m])
+        def work(moment):
+            p = moment[m, ankle] * rate[m, ankle]
+            return float(np.sum(0.5 * (p[1:] + p[:-1]) * dt))
+        out.append({
+            "step": i + 1,
+            "swing_side": "left" if swing_side else "right",
+            "T_actual_s": t1 - t0,
+            "T_planned_s": float(steps["planned_step_time"][i]),
+            "com_vx_toe_off_m_per_s": float(vx[m][0]),
+            "com_vx_end_m_per_s": float(vx[m][-1]),
+            "com_vx_mean_m_per_s": float(vx[m].mean()),
+            "stance_ankle_active_mean_Nm": float(u[m, ankle].mean()),
+            "stance_ankle_passive_mean_Nm": float(passive[m, ankle].mean()),
+            "stance_ankle_active_work_J": work(u),
+            "stance_ankle_total_work_J": work(u + passive),
+        })
+    return out
+
+
+COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("T_planned_s", "App. B T", "%.3f"),
+           ("com_vx_toe_off_m_per_s", "vx TO", "%.2f"), ("com_vx_end_m_per_s", "vx end", "%.2f"),
+           ("com_vx_mean_m_per_s", "vx mean", "%.2f"),
+           ("stance_ankle_active_mean_Nm", "ankle u", "%.1f"),
+           ("stance_ankle_passive_mean_Nm", "passive", "%.1f"),
+           ("stance_ankle_active_work_J", "W_u (J)", "%.1f"),
+           ("stance_ankle_total_work_J", "W (J)", "%.1f")]
+
+
+def mean_row(rows, skip):
+    kept = rows[skip:] if len(rows) > skip else rows
+    if not kept:
+        return None
+    return {key: sum(r[key] for r in kept) / len(kept) for key, _, _ in COLUMNS} | {"swings": len(kept)}
+
+
+def main(argv):
+    args = argv[1:]
+    as_json = "--json" in args
+    args = [a for a in args if a != "--json"]
+    skip = 2
+    if "--skip" in args:
+        k = args.index("--skip")
+        try:
+            skip = int(args[k + 1])
+        except (IndexError, ValueError):
+            print("swing_report.py: --skip needs a whole number", file=sys.stderr)
+            return 2
+        del args[k:k + 2]
+    if len(args) != 1 or skip < 0:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    try:
+        import h5py
+        import numpy as np
+    except ImportError:
+        print("swing_report.py: h5py / numpy missing (apt-get install python3-h5py)", file=sys.stderr)
+        return 2
+    try:
+        f = h5py.File(args[0], "r")
+    except OSError as e:
+        print("swing_report.py: cannot open %s: %s" % (args[0], e), file=sys.stderr)
+        return 2
+    with f:
+        if "runs/0" not in f:
+            print("swing_report.py: %s holds no runs/0 (a `biped simulate` file)" % args[0], file=sys.stderr)
+            return 2
+        rows = swings(f["runs/0"], np)
+    mean = mean_row(rows, skip)
+    if as_json:
+        print(json.dumps({"swings": rows, "mean": mean, "skip": skip}, indent=1))
+        return 0
+    print("%-5s %-5s " % ("step", "leg") + " ".join("%8s" % h for _, h, _ in COLUMNS))
+    for r in rows:
+        print("%-5d %-5s " % (r["step"], r["swing_side"]) +
+              " ".join("%8s" % (fmt % r[k]) for k, _, fmt in COLUMNS))
+    if mean:
+        print("%-11s " % ("mean %d on" % (skip + 1) if len(rows) > skip else "mean") +
+              " ".join("%8s" % (fmt % mean[k]) for k, _, fmt in COLUMNS))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,93 @@
+#!/usr/bin/python3
+"""scripts/swing_report.py: its work integral and means on a synthetic file with known answers,
+then a real one-cycle walk of the basic gait (its rows against the file's own step records)."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+try:
+    import h5py
+    import numpy as np
+except ImportError:
+    print("skipped: Debian's python3-h5py / python3-numpy missing")
+    sys.exit(77)
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.dirname(os.path.dirname(here))
+script = os.path.join(root, "scripts", "swing_report.py")
+biped = os.environ.get("BIPED_BINARY", os.path.join(root, "build", "biped"))
+
+
+def report(path, *extra):
+    r = subprocess.run([sys.executable, script, path, "--json", *extra], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout)
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    # Synthetic: 1 kHz, 2 s. Swing 1 (left swings, right ankle = column 2 is the stance ankle)
+    # from 0.2 to 0.7 s, swing 2 (right swings, column 5) from 1.0 to 1.4 s. The stance
+    # ankle turns at a constant 0.5 rad/s under a constant moment, so its work is
+    # moment x 0.5 rad/s x (duration - 1 ms: the last sample before the end is excluded).
+    t = np.arange(0, 2.0005, 1e-3)
+    n = len(t)
+    u = np.zeros((n, 6))
+    passive = np.zeros((n, 6))
+    angle = np.zeros((n, 6))
+    u[:, 2] = -40.0
+    passive[:, 2] = -6.0
+    angle[:, 2] = 0.5 * t
+    u[:, 5] = -10.0
+    angle[:, 5] = -0.2 * t
+    vx = 1.0 + 0.1 * t
+    path = os.path.join(tmp, "synthetic.h5")
+    with h5py.File(path, "w") as f:
+        r = f.create_group("runs/0")
+        r["time"] = t
+        r["u"] = u
+        r["passive_moment"] = passive
+        r["joint_angle"] = angle
+        r["com_velocity"] = np.stack([vx, np.zeros(n)], axis=1)
+        s = r.create_group("steps")
+        s["t_toe_off"] = [0.2, 1.0]
+        s["t_heel_contact"] = [0.7, 1.4]
+        s["swing_side"] = [1.0, 0.0]
+        s["planned_step_time"] = [0.45, 0.38]
+    d = report(path, "--skip", "0")
+    rows = d["swings"]
+    assert len(rows) == 2, rows
+    a, b = rows
+    assert a["swing_side"] == "left" and b["swing_side"] == "right"
+    assert abs(a["T_actual_s"] - 0.5) < 1e-12 and abs(b["T_actual_s"] - 0.4) < 1e-12
+    assert a["T_planned_s"] == 0.45
+    assert abs(a["stance_ankle_active_mean_Nm"] + 40.0) < 1e-12
+    assert abs(a["stance_ankle_passive_mean_Nm"] + 6.0) < 1e-12
+    # samples 200..699: 500 samples, 499 intervals of 1 ms
+    assert abs(a["stance_ankle_active_work_J"] - (-40.0 * 0.5 * 0.499)) < 1e-9, a
+    assert abs(a["stance_ankle_total_work_J"] - (-46.0 * 0.5 * 0.499)) < 1e-9, a
+    assert abs(b["stance_ankle_active_work_J"] - (-10.0 * -0.2 * 0.399)) < 1e-9, b
+    assert abs(a["com_vx_toe_off_m_per_s"] - 1.02) < 1e-12 and abs(a["com_vx_end_m_per_s"] - 1.0699) < 1e-9
+    assert abs(d["mean"]["T_actual_s"] - 0.45) < 1e-12 and d["mean"]["swings"] == 2
+    assert abs(report(path)["mean"]["T_actual_s"] - 0.45) < 1e-12  # skip 2 of 2: all kept
+
+    # A real walk: one row per landed step, T as the step records give it.
+    out = os.path.join(tmp, "walk.h5")
+    r = subprocess.run([biped, "simulate", os.path.join(root, "configs", "basic_gait.yaml"), "-o", out,
+                        "--set", "gait.cycles=1"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    d = report(out)
+    with h5py.File(out, "r") as f:
+        s = f["runs/0/steps"]
+        landed = [(a, b) for a, b in zip(s["t_toe_off"][:], s["t_heel_contact"][:]) if b > a]
+    assert len(d["swings"]) == len(landed) >= 2, (d["swings"], landed)
+    for row, (t0, t1) in zip(d["swings"], landed):
+        assert abs(row["T_actual_s"] - (t1 - t0)) < 1e-12
+        assert 0.2 < row["T_actual_s"] < 1.0 and 0.5 < row["com_vx_toe_off_m_per_s"] < 2.0, row
+
+    # usage errors
+    for bad in ([], [path, "--skip"], [path, "--skip", "x"], [os.path.join(tmp, "missing.h5")]):
+        r = subprocess.run([sys.executable, script, *bad], capture_output=True, text=True)
+        assert r.returncode == 2, (bad, r.returncode)
+print("ok")
