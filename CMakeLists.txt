@@ -40,6 +40,9 @@ file(GLOB BIPED_LIB_SOURCES CONFIGURE_DEPENDS
   src/model/*.cpp src/plant/*.cpp src/control/*.cpp src/gait/*.cpp
   src/sweep/*.cpp src/store/*.cpp src/analysis/*.cpp src/config/*.cpp)
 add_library(biped_core STATIC ${BIPED_LIB_SOURCES})
+# plant/vector_ops.cpp must round a*x + b*y as written (bit-identical to SUNDIALS' serial
+# N_Vector), also with -march=native's FMA
+set_source_files_properties(src/plant/vector_ops.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(biped_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(biped_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(biped_core PUBLIC

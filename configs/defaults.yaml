@@ -161,6 +161,8 @@ integrator:
                                 # state, modes, input) continues CVODE instead of restarting it
   linear_solver: eigen_lu       # eigen_lu (Eigen's fixed-size 18 × 18 PartialPivLU) |
                                 # sundials_dense (SUNLinSol_Dense): the same pivoted LU
+  vector_ops: fixed_length      # fixed_length | serial: CVODE's vector arithmetic at compile-time
+                                # length 18 or SUNDIALS' serial N_Vector; the same bits
 
 # ---- simulation ----------------------------------------------------------------------------
 simulation:
@@ -260,6 +262,7 @@ controller:
     jacobian: analytic
     continuation: true
     linear_solver: eigen_lu
+    vector_ops: fixed_length
 
 # ---- gait (Sect. 2.2, App. B) --------------------------------------------------------------
 # Exactly two of step_length (S), step_time (T), push_off_speed (V_TO) for each leg; the third

@@ -169,6 +169,12 @@ void visit(V& v, plant::IntegratorSettings& s) {
                {"eigen_lu", plant::LinearSolverKind::kEigenLu,
                 "the same partial-pivoting LU by Eigen's fixed-size 18 × 18 PartialPivLU"}},
            "the dense solver of CVODE's Newton systems (the two differ by rounding)");
+  v.choice("vector_ops", s.vector_ops,
+           Choices<plant::VectorOpsKind>{
+               {"serial", plant::VectorOpsKind::kSerial, "SUNDIALS' serial N_Vector as it comes"},
+               {"fixed_length", plant::VectorOpsKind::kFixedLength,
+                "the same operations at compile-time length 18 (plant/vector_ops.hpp)"}},
+           "CVODE's vector arithmetic (the two give the same bits; fixed_length is faster)");
 }
 
 }  // namespace biped::config

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "plant/linearize.hpp"
+#include "plant/vector_ops.hpp"
 
 namespace biped::plant {
 
@@ -182,6 +183,7 @@ struct Plant::Sundials {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = N_VNew_Serial(kNx, ctx);
     if (!y) throw std::runtime_error("N_VNew_Serial failed");
+    if (st.vector_ops == VectorOpsKind::kFixedLength) install_fixed_length_ops(y);  // before any clone
     N_VConst(0.0, y);
     A = eigen_lu && st.jacobian == JacobianMethod::kAnalytic ? make_eigen_mat(ctx) : SUNDenseMatrix(kNx, kNx, ctx);
     if (!A) throw std::runtime_error("SUNDenseMatrix failed");

@@ -20,6 +20,12 @@ enum class LinearSolverKind {
   kEigenLu,        // the same LU by Eigen's fixed-size PartialPivLU (rounding-level differences)
 };
 
+// The arithmetic of CVODE's vectors (vector_ops.hpp). Both give the same bits.
+enum class VectorOpsKind {
+  kSerial,       // Debian's serial N_Vector as it comes (generic loops of run-time length)
+  kFixedLength,  // the same operations at compile-time length 18 (bit-identical, faster)
+};
+
 struct IntegratorSettings {
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;   // on q (m, rad) and q̇ (m/s, rad/s)
@@ -33,6 +39,7 @@ struct IntegratorSettings {
   // step. Changes the results within the tolerances, not more (README "Speed").
   bool continuation = true;
   LinearSolverKind linear_solver = LinearSolverKind::kEigenLu;
+  VectorOpsKind vector_ops = VectorOpsKind::kFixedLength;
 };
 
 }  // namespace biped::plant
