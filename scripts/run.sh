@@ -9,9 +9,9 @@
 #    from scratch on 2 cores; 3. the default run: the passive drop (configs/passive_drop.yaml)
 #    written to output/passive_drop.h5, its summary printed (well under a second); 4. the
 #    paper's basic gait (configs/basic_gait.yaml) by the QDMC walker into
-#    output/basic_gait.h5 (about 5 s; README "Walking": it walks its 10 cycles), and its
+#    output/basic_gait.h5 (about 3 s; README "Walking": it walks its 10 cycles), and its
 #    figures by scripts/plot_gait.py into output/; 5. the small sweep (sweeps/small.yaml, 30
-#    walks of 4 cycles over all cores, about 30 s on 2) into output/small.h5 (started afresh),
+#    walks of 4 cycles over all cores, about 15 s on 2) into output/small.h5 (started afresh),
 #    `biped analyze` on it and its Figs. 15-18 by scripts/plot_sweep.py into output/.
 # Exit code: 1 if the build fails or a run fails numerically, 2 on bad input; a walk that
 # ends with status "fell" is a result (printed), not a failure of this script.

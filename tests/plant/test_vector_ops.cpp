@@ -6,6 +6,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <stdexcept>
