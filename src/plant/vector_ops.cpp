@@ -87,6 +87,14 @@ realtype max_norm(N_Vector x) {
   return m;
 }
 
+realtype minimum(N_Vector x) {
+  const double* xd = data(x);
+  double m = xd[0];
+  for (int i = 1; i < kN; ++i)
+    if (xd[i] < m) m = xd[i];
+  return m;
+}
+
 realtype weighted_square_sum(N_Vector x, N_Vector w) {
   const double* xd = data(x);
   const double* wd = data(w);
@@ -120,6 +128,8 @@ void install_fixed_length_ops(N_Vector v) {
   ops->nvdotprodlocal = dot;
   ops->nvmaxnorm = max_norm;
   ops->nvmaxnormlocal = max_norm;
+  ops->nvmin = minimum;
+  ops->nvminlocal = minimum;
   ops->nvwrmsnorm = weighted_rms_norm;
   ops->nvwsqrsumlocal = weighted_square_sum;
 }

@@ -12,15 +12,16 @@
 //                (the serial vector's two special cases that round differently from a x + b y;
 //                its other special cases, a or b = ±1, in place or not, are a x + b y exactly)
 //   scale z = c x, constant z = c, product, quotient, |x|, 1/x, x + b,
-//   dot product, max norm, weighted RMS norm √(Σ (x_i w_i)² / N) and its local sum,
-//   summed left to right as the serial vector does.
+//   dot product, max norm, min (CVODE's error-weight check), weighted RMS norm
+//   √(Σ (x_i w_i)² / N) and its local sum, summed left to right as the serial vector does.
 //
 // Clones made by CVODE copy the table, so every work vector of the integrator uses them. The
 // results are bit-identical to the serial vector's (tests/plant/test_vector_ops.cpp checks
-// every operation on random data and special values, and a walk's output is unchanged). The
-// file is compiled with -ffp-contract=off, so that a x + b y is never fused into one
-// rounding even with -march=native. Operations not installed (masks, constraint tests,
-// fused and array operations, which CVODE does not use here) stay the serial vector's.
+// every installed operation on random data and special values, and a landing plant; the
+// basic gait's walk output is unchanged too). The file is compiled with -ffp-contract=off,
+// so that a x + b y is never fused into one rounding even with -march=native. The others
+// (the masked norm, L1 and weighted L2 norms, compare, inverse test, constraint mask, min
+// quotient; fused and array operations are off) stay the serial vector's.
 #include <nvector/nvector_serial.h>
 
 namespace biped::plant {

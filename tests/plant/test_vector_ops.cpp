@@ -124,6 +124,7 @@ TEST(VectorOps, ElementwiseOperationsAndNormsGiveTheSerialBits) {
     reset();
     EXPECT_TRUE(bits_equal(N_VDotProd(v.serial[0], v.serial[1]), N_VDotProd(v.fixed[0], v.fixed[1])));
     EXPECT_TRUE(bits_equal(N_VMaxNorm(v.serial[0]), N_VMaxNorm(v.fixed[0])));
+    EXPECT_TRUE(bits_equal(N_VMin(v.serial[0]), N_VMin(v.fixed[0])));
     EXPECT_TRUE(bits_equal(N_VWrmsNorm(v.serial[0], v.serial[2]), N_VWrmsNorm(v.fixed[0], v.fixed[2])));
     EXPECT_TRUE(bits_equal(N_VWSqrSumLocal(v.serial[0], v.serial[2]), N_VWSqrSumLocal(v.fixed[0], v.fixed[2])));
   }
