@@ -12,7 +12,10 @@ gait that is robust to its start gives `gait.cycles` x 2 good steps from every s
 paper reports convergence "within one step" from its initial conditions (Sect. 3.1).
 
 Prints one line per start and a summary (mean, min, max good steps, how many starts reached
-six, and how many walked all their cycles); --json prints the same as one JSON object.
+six, and how many walked all their cycles), and the means of the gait's figures (speed, S, T,
+double support, V_TO, E_m) with their standard errors over the walks that walked all their
+cycles: the way to compare two settings of a chaotic walk. --json prints the same as one JSON
+object.
 Exit status 2 for bad arguments, 1 if biped could not be run.
 """
 import argparse
@@ -32,6 +35,27 @@ def good_steps(steps, commanded):
         else:
             break
     return n
+
+
+# The gait figures of each walk (biped simulate --json) that the summary averages.
+DESCRIPTORS = ("mean_speed", "step_length", "step_time", "double_support_time", "push_off_speed", "E_m")
+
+
+def ensemble_means(rows):
+    """Mean and standard error of each descriptor over the walks that walked all their cycles.
+
+    A walk is a chaotic function of its start and of rounding (README "Speed"): two settings
+    that differ by rounding only give different walks from the same start, so settings are
+    compared by these means over many starts, not walk by walk."""
+    out = {"walks": len(rows)}
+    for k in DESCRIPTORS:
+        v = [r[k] for r in rows if r.get(k) is not None]
+        if not v:
+            continue
+        m = sum(v) / len(v)
+        sd = (sum((x - m) ** 2 for x in v) / (len(v) - 1)) ** 0.5 if len(v) > 1 else 0.0
+        out[k] = {"mean": m, "sem": sd / len(v) ** 0.5}
+    return out
 
 
 def walk(biped, config, sets, speed, angle, workdir):
@@ -82,13 +106,15 @@ def main():
             "steps": d["steps"], "good_steps": good_steps(d["steps_detail"], a.step_length),
             "push_off_speeds": [round(s["push_off_speed"], 3) for s in d["steps_detail"]],
             "step_lengths": [round(s["step_length"], 3) for s in d["steps_detail"]],
+            **{k: d.get(k) for k in DESCRIPTORS},
         })
     goods = [r["good_steps"] for r in rows]
     summary = {
         "config": a.config, "label": a.label, "set": a.set, "starts": len(rows),
         "mean_good_steps": sum(goods) / len(goods), "min_good_steps": min(goods), "max_good_steps": max(goods),
         "starts_with_6_good_steps": sum(g >= 6 for g in goods),
-        "starts_walked": sum(r["status"] == "walked" for r in rows), "runs": rows,
+        "starts_walked": sum(r["status"] == "walked" for r in rows),
+        "walked_means": ensemble_means([r for r in rows if r["status"] == "walked"]), "runs": rows,
     }
     if a.json:
         print(json.dumps(summary, indent=1))
@@ -99,6 +125,10 @@ def main():
     print(f"{a.label or a.config}: good steps mean {summary['mean_good_steps']:.2f}, min {min(goods)}, "
           f"max {max(goods)}; {summary['starts_with_6_good_steps']}/{len(rows)} starts with >= 6, "
           f"{summary['starts_walked']} walked all cycles")
+    wm = summary["walked_means"]
+    if wm["walks"]:
+        print("  means over the walks that walked (± standard error): " + ", ".join(
+            f"{k} {wm[k]['mean']:.4f} ± {wm[k]['sem']:.4f}" for k in DESCRIPTORS if k in wm))
 
 
 if __name__ == "__main__":

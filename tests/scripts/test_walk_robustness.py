@@ -20,6 +20,14 @@ steps = [{"t_heel_contact": 0.5, "step_length": 0.76}, {"t_heel_contact": 1.1, "
 assert walk_robustness.good_steps(steps, 0.75) == 2, walk_robustness.good_steps(steps, 0.75)
 assert walk_robustness.good_steps([{"t_heel_contact": 0.0, "step_length": 0.0}], 0.75) == 0
 
+# the ensemble means: over the walks given, with the sample standard error
+rows = [{"mean_speed": 1.0, "E_m": 2.0}, {"mean_speed": 1.2, "E_m": 3.0}, {"mean_speed": 1.4, "E_m": None}]
+m = walk_robustness.ensemble_means(rows)
+assert m["walks"] == 3
+assert abs(m["mean_speed"]["mean"] - 1.2) < 1e-12 and abs(m["mean_speed"]["sem"] - 0.2 / 3 ** 0.5) < 1e-12, m
+assert abs(m["E_m"]["mean"] - 2.5) < 1e-12 and abs(m["E_m"]["sem"] - 0.5) < 1e-12, m  # None left out
+assert "step_time" not in m and walk_robustness.ensemble_means([]) == {"walks": 0}
+
 cfg = os.path.join(root, "configs", "basic_gait.yaml")
 r = subprocess.run([sys.executable, script, cfg, "--speeds", "1.25", "--angles", "15", "--jobs", "1", "--json",
                     "--biped", biped, "--set", "gait.cycles=1"], capture_output=True, text=True)
@@ -30,6 +38,10 @@ run = d["runs"][0]
 assert run["speed"] == 1.25 and run["stance_leg_angle"] == 15
 assert 0 <= run["good_steps"] <= run["steps"]
 assert run["good_steps"] >= 1, run  # the first step of the basic gait lands within 10 % (GaitWalk tests)
+assert run["status"] in ("walked", "fell") and all(k in run for k in walk_robustness.DESCRIPTORS), run
+assert d["walked_means"]["walks"] == (run["status"] == "walked")
+if run["status"] == "walked":
+    assert d["walked_means"]["E_m"]["mean"] == run["E_m"] and d["walked_means"]["E_m"]["sem"] == 0.0
 r = subprocess.run([sys.executable, script, cfg, "--speeds", "x"], capture_output=True, text=True)
 assert r.returncode == 2, r.returncode
 print("ok")
