@@ -159,8 +159,10 @@ integrator:
                                 # (CVODE's own, 18 RHS each): the Newton iteration's Jacobian
   continuation: true            # bool: an advance() that starts where the last one ended (same
                                 # state, modes, input) continues CVODE instead of restarting it
-  linear_solver: eigen_lu       # eigen_lu (Eigen's fixed-size 18 × 18 PartialPivLU) |
-                                # sundials_dense (SUNLinSol_Dense): the same pivoted LU
+  linear_solver: schur          # schur (a 9 × 9 LU of the Newton matrix's Schur complement,
+                                # plant/newton_schur.hpp) | eigen_lu (Eigen's 18 × 18
+                                # PartialPivLU) | sundials_dense (SUNLinSol_Dense): the same
+                                # systems, solved to rounding
   vector_ops: fixed_length      # fixed_length | serial: CVODE's vector arithmetic at compile-time
                                 # length 18 or SUNDIALS' serial N_Vector; the same bits
 
@@ -261,7 +263,7 @@ controller:
     max_events_per_call: 200
     jacobian: analytic
     continuation: true
-    linear_solver: eigen_lu
+    linear_solver: schur
     vector_ops: fixed_length
 
 # ---- gait (Sect. 2.2, App. B) --------------------------------------------------------------

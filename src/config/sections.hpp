@@ -167,7 +167,9 @@ void visit(V& v, plant::IntegratorSettings& s) {
            Choices<plant::LinearSolverKind>{
                {"sundials_dense", plant::LinearSolverKind::kSundialsDense, "SUNLinSol_Dense"},
                {"eigen_lu", plant::LinearSolverKind::kEigenLu,
-                "the same partial-pivoting LU by Eigen's fixed-size 18 × 18 PartialPivLU"}},
+                "the same partial-pivoting LU by Eigen's fixed-size 18 × 18 PartialPivLU"},
+               {"schur", plant::LinearSolverKind::kSchur,
+                "the same systems by their block structure: a 9 × 9 LU of the Schur complement"}},
            "the dense solver of CVODE's Newton systems (the two differ by rounding)");
   v.choice("vector_ops", s.vector_ops,
            Choices<plant::VectorOpsKind>{

@@ -21,8 +21,10 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "model/model.hpp"
+#include "model/small_dense.hpp"
 
 namespace biped::model {
 
@@ -189,7 +191,8 @@ inline void mass_and_forces(const Model& model, const VecQ<T>& q, const VecQ<T>&
   }
 }
 
-// Forward dynamics q̈ = M⁻¹ f (Cholesky of the fixed-size 9×9 M: no allocation).
+// Forward dynamics q̈ = M⁻¹ f (Cholesky of the fixed-size 9×9 M: no allocation; for doubles
+// small_dense.hpp's, NaN when M is not positive definite).
 template <typename T>
 inline VecQ<T> forward_dynamics(const Model& model, const VecQ<T>& q, const VecQ<T>& qd,
                                 const ContactState& cs, const PlantInput& in,
@@ -197,8 +200,14 @@ inline VecQ<T> forward_dynamics(const Model& model, const VecQ<T>& q, const VecQ
   MatQ<T> M;
   VecQ<T> f;
   mass_and_forces(model, q, qd, cs, in, M, f, terms);
-  Eigen::LLT<MatQ<T>> llt(M);
-  return llt.solve(f);
+  if constexpr (std::is_same_v<T, double>) {
+    const FixedCholesky<kNq> llt(M);
+    llt.solve_in_place(f);
+    return f;
+  } else {
+    Eigen::LLT<MatQ<T>> llt(M);
+    return llt.solve(f);
+  }
 }
 
 // --- double helpers (dynamics.cpp) ---------------------------------------------------------

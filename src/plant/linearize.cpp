@@ -49,7 +49,7 @@ namespace {
 
 // The state Jacobian A = ∂F/∂x by AD of mass_and_forces (linearize.hpp); returns the Cholesky
 // factor of M(q) and writes q̈ for the callers that need them.
-Eigen::LLT<model::MatQd> state_jacobian_ad(const model::Model& m, const XVec& x, const model::ContactState& cs,
+model::FixedCholesky<kNq> state_jacobian_ad(const model::Model& m, const XVec& x, const model::ContactState& cs,
                                            const model::PlantInput& in,
                                            Eigen::Matrix<double, kNx, kNx>& A, model::VecQd& qdd) {
   // seed: q_i and q̇_i carry unit derivatives in directions i and 9 + i
@@ -70,7 +70,7 @@ Eigen::LLT<model::MatQd> state_jacobian_ad(const model::Model& m, const XVec& x,
     fv[r] = f[r].value();
     for (int c = 0; c < kNq; ++c) Mv(r, c) = M(r, c).value();
   }
-  const Eigen::LLT<model::MatQd> llt(Mv);
+  const model::FixedCholesky<kNq> llt(Mv);
   qdd = llt.solve(fv);
 
   // ∂q̈/∂x = M⁻¹ (∂f/∂x − (∂M/∂x) q̈): G(r, k) = ∂f_r/∂x_k − Σ_c ∂M_rc/∂x_k q̈_c
@@ -92,7 +92,7 @@ Eigen::LLT<model::MatQd> state_jacobian_ad(const model::Model& m, const XVec& x,
 void linearize(const model::Model& m, const XVec& x, const model::ContactState& cs,
                const model::PlantInput& in, Linearization& out) {
   model::VecQd qdd;
-  const Eigen::LLT<model::MatQd> llt = state_jacobian_ad(m, x, cs, in, out.A, qdd);
+  const model::FixedCholesky<kNq> llt = state_jacobian_ad(m, x, cs, in, out.A, qdd);
   out.B.setZero();
   out.B.bottomRows<kNq>() = llt.solve(torque_map(m));
   out.f.head<kNq>() = x.tail<kNq>();

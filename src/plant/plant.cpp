@@ -16,6 +16,7 @@
 #include <string>
 
 #include "plant/linearize.hpp"
+#include "plant/newton_schur.hpp"
 #include "plant/vector_ops.hpp"
 
 namespace biped::plant {
@@ -154,6 +155,52 @@ int eigen_lu_free(SUNLinearSolver S) {
   return SUNLS_SUCCESS;
 }
 
+// IntegratorSettings::linear_solver = kSchur: the same Newton systems solved through their
+// block structure, a 9 × 9 LU of the Schur complement (newton_schur.hpp).
+struct SchurContent {
+  NewtonSchur solver;
+  sunindextype last_flag = 0;
+};
+SchurContent& schur_content(SUNLinearSolver S) { return *static_cast<SchurContent*>(S->content); }
+
+int schur_initialize(SUNLinearSolver S) {
+  schur_content(S).last_flag = 0;
+  return SUNLS_SUCCESS;
+}
+int schur_setup(SUNLinearSolver S, SUNMatrix A) {
+  SchurContent& s = schur_content(S);
+  s.last_flag = s.solver.setup(Eigen::Map<const Mat18>(matrix_data(A)));
+  return s.last_flag == 0 ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;  // singular: recoverable
+}
+int schur_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+  SchurContent& s = schur_content(S);
+  s.solver.solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
+  s.last_flag = 0;
+  return SUNLS_SUCCESS;
+}
+sunindextype schur_last_flag(SUNLinearSolver S) { return schur_content(S).last_flag; }
+int schur_free(SUNLinearSolver S) {
+  if (!S) return SUNLS_SUCCESS;
+  delete static_cast<SchurContent*>(S->content);
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+
+SUNLinearSolver make_schur(SUNContext ctx) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S) return nullptr;
+  S->ops->gettype = eigen_lu_type;
+  S->ops->getid = eigen_lu_id;
+  S->ops->initialize = schur_initialize;
+  S->ops->setup = schur_setup;
+  S->ops->solve = schur_solve;
+  S->ops->lastflag = schur_last_flag;
+  S->ops->free = schur_free;
+  S->content = new SchurContent;
+  return S;
+}
+
 SUNLinearSolver make_eigen_lu(SUNContext ctx) {
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
   if (!S) return nullptr;
@@ -179,7 +226,7 @@ struct Plant::Sundials {
   void* cvode = nullptr;
 
   explicit Sundials(const IntegratorSettings& st) {
-    const bool eigen_lu = st.linear_solver == LinearSolverKind::kEigenLu;
+    const bool eigen_lu = st.linear_solver != LinearSolverKind::kSundialsDense;
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = N_VNew_Serial(kNx, ctx);
     if (!y) throw std::runtime_error("N_VNew_Serial failed");
@@ -187,7 +234,9 @@ struct Plant::Sundials {
     N_VConst(0.0, y);
     A = eigen_lu && st.jacobian == JacobianMethod::kAnalytic ? make_eigen_mat(ctx) : SUNDenseMatrix(kNx, kNx, ctx);
     if (!A) throw std::runtime_error("SUNDenseMatrix failed");
-    LS = eigen_lu ? make_eigen_lu(ctx) : SUNLinSol_Dense(y, A, ctx);
+    LS = st.linear_solver == LinearSolverKind::kSchur  ? make_schur(ctx)
+         : st.linear_solver == LinearSolverKind::kEigenLu ? make_eigen_lu(ctx)
+                                                           : SUNLinSol_Dense(y, A, ctx);
     if (!LS) throw std::runtime_error("SUNLinSol_Dense failed");
     cvode = CVodeCreate(CV_BDF, ctx);
     if (!cvode) throw std::runtime_error("CVodeCreate failed");

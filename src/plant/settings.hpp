@@ -14,10 +14,12 @@ enum class JacobianMethod {
   kAnalytic,            // plant::state_jacobian (linearize.hpp): forward-mode AD, exact
 };
 
-// The dense linear solver of the Newton iteration's 18 × 18 systems (I − γJ) δ = r.
+// The dense linear solver of the Newton iteration's 18 × 18 systems (I − γJ) δ = r. All three
+// solve the same systems; their solutions differ by rounding (README "Speed").
 enum class LinearSolverKind {
   kSundialsDense,  // SUNLinSol_Dense: SUNDIALS' LU with partial pivoting
   kEigenLu,        // the same LU by Eigen's fixed-size PartialPivLU (rounding-level differences)
+  kSchur,          // the same systems through their block structure: a 9 × 9 LU (plant.cpp)
 };
 
 // The arithmetic of CVODE's vectors (vector_ops.hpp). Both give the same bits.
@@ -38,7 +40,7 @@ struct IntegratorSettings {
   // size, order and history — instead of re-initialising it at order 1 with a tiny first
   // step. Changes the results within the tolerances, not more (README "Speed").
   bool continuation = true;
-  LinearSolverKind linear_solver = LinearSolverKind::kEigenLu;
+  LinearSolverKind linear_solver = LinearSolverKind::kSchur;
   VectorOpsKind vector_ops = VectorOpsKind::kFixedLength;
 };
 

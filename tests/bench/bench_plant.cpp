@@ -14,7 +14,8 @@
 // events (contact mode switches).
 // Arguments (README "Speed"): /J/C/L with J = 0 CVODE's difference-quotient Jacobian, 1 the
 // analytic one (IntegratorSettings::jacobian); C = 1 continuation across advance() calls;
-// L = 0 SUNLinSol_Dense, 1 Eigen's fixed-size LU (IntegratorSettings::linear_solver).
+// L = 0 SUNLinSol_Dense, 1 Eigen's fixed-size LU, 2 the 9 × 9 Schur complement's LU
+// (IntegratorSettings::linear_solver).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -57,7 +58,9 @@ plant::IntegratorSettings settings_of(const benchmark::State& state) {
   plant::IntegratorSettings s;
   s.jacobian = state.range(0) ? plant::JacobianMethod::kAnalytic : plant::JacobianMethod::kDifferenceQuotient;
   s.continuation = state.range(1) != 0;
-  s.linear_solver = state.range(2) ? plant::LinearSolverKind::kEigenLu : plant::LinearSolverKind::kSundialsDense;
+  s.linear_solver = state.range(2) == 2   ? plant::LinearSolverKind::kSchur
+                    : state.range(2) == 1 ? plant::LinearSolverKind::kEigenLu
+                                          : plant::LinearSolverKind::kSundialsDense;
   return s;
 }
 
@@ -79,7 +82,7 @@ void BM_PlantOneSecond10ms(benchmark::State& state) {
   }
   report(state, before, p.stats());
 }
-BENCHMARK(BM_PlantOneSecond10ms)->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlantOneSecond10ms)->ArgsProduct({{0, 1}, {0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
 void BM_PassiveRunOneSecond(benchmark::State& state) {
   Fall f;
@@ -103,6 +106,6 @@ void BM_PassiveRunOneSecond(benchmark::State& state) {
   }
   report(state, plant::PlantStats{}, total);
 }
-BENCHMARK(BM_PassiveRunOneSecond)->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PassiveRunOneSecond)->ArgsProduct({{0, 1}, {0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
 }  // namespace

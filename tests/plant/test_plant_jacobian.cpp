@@ -6,6 +6,7 @@
 // across advance() calls change the integration only within its tolerances.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "model/dynamics.hpp"
 #include "plant/linearize.hpp"
+#include "plant/newton_schur.hpp"
 #include "plant/plant.hpp"
 
 using namespace biped;
@@ -290,5 +292,69 @@ TEST(PlantJacobian, EigenLuIntegratesLikeSundialsDense) {
                      std::to_string(ra.stats.steps) + " vs " + std::to_string(rb.stats.steps) + ", max diff " +
                          std::to_string(max_diff(ra.s, rb.s)));
     }
+  }
+}
+
+// NewtonSchur (linear_solver = schur) solves the Newton systems M = I − γJ of the analytic
+// Jacobian in every scenario through their block structure, as an 18 × 18 LU does to
+// rounding, with a backward-stable residual; a matrix without the structure is factored whole.
+TEST(PlantJacobian, SchurSolvesTheNewtonSystemsLikeAFullLu) {
+  const model::Model m = test_model();
+  model::PlantInput in;
+  in.stance = {true, false};
+  for (const Case& c : cases(m)) {
+    XMat J;
+    plant::state_jacobian(m, c.x, c.cs, in, J);
+    for (const double gamma : {1e-7, 1e-4, 1e-3, 1e-2}) {
+      const XMat M = XMat::Identity() - gamma * J;
+      plant::NewtonSchur schur;
+      ASSERT_EQ(schur.setup(M), 0);
+      EXPECT_TRUE(schur.structured());
+      XVec b;
+      for (int i = 0; i < kNx; ++i) b[i] = std::sin(1.0 + i) * (i < kNq ? 1e-3 : 1.0);
+      XVec x;
+      schur.solve(b.data(), x.data());
+      const XVec xe = M.fullPivLu().solve(b);
+      EXPECT_LT((M * x - b).norm() / (M.norm() * x.norm() + b.norm()), 1e-15) << c.name << gamma;
+      EXPECT_LT((x - xe).norm(), 1e-10 * xe.norm()) << c.name << gamma;
+      XVec y = b;  // in place, as CVODE may call it
+      schur.solve(y.data(), y.data());
+      EXPECT_EQ((y - x).cwiseAbs().maxCoeff(), 0.0);
+    }
+  }
+  // the structure broken in one bit (as a difference-quotient Jacobian breaks it): solved whole
+  XMat J;
+  plant::state_jacobian(m, cases(m)[1].x, cases(m)[1].cs, in, J);
+  XMat M = XMat::Identity() - 1e-3 * J;
+  M(2, 11) = std::nextafter(M(2, 11), 0.0);
+  plant::NewtonSchur schur;
+  ASSERT_EQ(schur.setup(M), 0);
+  EXPECT_FALSE(schur.structured());
+  XVec b = XVec::LinSpaced(kNx, -1.0, 1.0), x;
+  schur.solve(b.data(), x.data());
+  EXPECT_LT((M * x - b).norm() / (M.norm() * x.norm() + b.norm()), 1e-15);
+  // singular: a zero Schur complement column (γ²A + γB = I in that column) is reported
+  XMat S = XMat::Identity();
+  S.topRightCorner<kNq, kNq>() = -1.0 * model::MatQd::Identity();
+  S.bottomLeftCorner<kNq, kNq>().setZero();
+  S(kNq + 4, kNq + 4) = 0.0;
+  EXPECT_EQ(schur.setup(S), 5);
+}
+
+// And the integration with it ends where the 18 × 18 LU's does, within the tolerances, with
+// either Jacobian (the difference quotients' matrices go to the whole-matrix path).
+TEST(PlantJacobian, SchurIntegratesLikeEigenLu) {
+  for (const bool analytic : {false, true}) {
+    plant::IntegratorSettings a, b;
+    a.jacobian = b.jacobian = analytic ? plant::JacobianMethod::kAnalytic : plant::JacobianMethod::kDifferenceQuotient;
+    a.linear_solver = plant::LinearSolverKind::kEigenLu;
+    b.linear_solver = plant::LinearSolverKind::kSchur;
+    const DropRun ra = drop(a, 0.002, 0.3), rb = drop(b, 0.002, 0.3);
+    for (int c = 0; c < model::kNumContacts; ++c) EXPECT_EQ(ra.s.contact.mode[c], rb.s.contact.mode[c]);
+    EXPECT_LT(max_diff(ra.s, rb.s), 1e-4) << analytic;
+    EXPECT_EQ(ra.stats.events, rb.stats.events);
+    RecordProperty(std::string("steps_") + (analytic ? "an" : "dq"),
+                   std::to_string(ra.stats.steps) + " vs " + std::to_string(rb.stats.steps) + ", max diff " +
+                       std::to_string(max_diff(ra.s, rb.s)));
   }
 }
