@@ -24,14 +24,15 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 
-# Version and git commit, stamped into every output file.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE BIPED_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT BIPED_GIT_COMMIT)
-  set(BIPED_GIT_COMMIT "unknown")
-endif()
-configure_file(src/version.hpp.in ${CMAKE_BINARY_DIR}/generated/biped/version.hpp @ONLY)
+# Version and git commit, stamped into every output file: written at configure time and
+# refreshed at every build (cmake/git_commit.cmake; rewritten only when the commit changes).
+set(BIPED_VERSION_ARGS -DSRC=${CMAKE_SOURCE_DIR} -DIN=${CMAKE_SOURCE_DIR}/src/version.hpp.in
+  -DOUT=${CMAKE_BINARY_DIR}/generated/biped/version.hpp -DPROJECT_VERSION=${PROJECT_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${BIPED_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake)
+add_custom_target(biped_version ALL
+  COMMAND ${CMAKE_COMMAND} ${BIPED_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/biped/version.hpp
+  COMMENT "git commit into version.hpp")
 
 set(BIPED_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
@@ -40,6 +41,7 @@ file(GLOB BIPED_LIB_SOURCES CONFIGURE_DEPENDS
   src/model/*.cpp src/plant/*.cpp src/control/*.cpp src/gait/*.cpp
   src/sweep/*.cpp src/store/*.cpp src/analysis/*.cpp src/config/*.cpp)
 add_library(biped_core STATIC ${BIPED_LIB_SOURCES})
+add_dependencies(biped_core biped_version)
 # plant/vector_ops.cpp must round a*x + b*y as written (bit-identical to SUNDIALS' serial
 # N_Vector), also with -march=native's FMA
 set_source_files_properties(src/plant/vector_ops.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
