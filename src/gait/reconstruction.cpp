@@ -420,11 +420,12 @@ Reconstruction reconstruct_step_time(const model::Model& model, const SwingStart
   static const std::string kWhere = "gait::reconstruct_step_time";
   if (const std::string e = check_start(model, start); !e.empty()) return failure(kWhere, e);
   if (!std::isfinite(push_off_speed_m_per_s)) return failure(kWhere, "non-finite push-off speed");
-  const std::string req = " (S " + fmt_num(step_length_m) + " m, V " + fmt_num(push_off_speed_m_per_s) + " m/s)";
+  // the request, for messages: built only on failure (App. B runs at every swing sample)
+  const auto req = [&] { return " (S " + fmt_num(step_length_m) + " m, V " + fmt_num(push_off_speed_m_per_s) + " m/s)"; };
   Reconstruction out = solve_contact_for_step_length(model, start, posture, step_length_m);
   out.push_off_speed_m_per_s = push_off_speed_m_per_s;
   if (!out.ok) {
-    out.message = kWhere + req + ": " + out.message;
+    if (settings.describe_failures) out.message = kWhere + req() + ": " + out.message;
     return out;
   }
   const double target = out.theta_contact_rad;
@@ -456,8 +457,9 @@ Reconstruction reconstruct_step_time(const model::Model& model, const SwingStart
   }
   if (T < 0.0 || T > settings.max_step_time_s) {
     out.ok = false;
+    if (!settings.describe_failures) return out;
     const bool past = ps.theta0 > target;
-    out.message = kWhere + req + ": the CoM does not reach its heel-contact angle " +
+    out.message = kWhere + req() + ": the CoM does not reach its heel-contact angle " +
                   fmt_num(target * kRadToDeg) + " deg within " + fmt_num(settings.max_step_time_s) +
                   " s (" + (past ? "it is already past it at push-off, at " + fmt_num(ps.theta0 * kRadToDeg) +
                                        " deg: step length too short"
@@ -467,7 +469,7 @@ Reconstruction reconstruct_step_time(const model::Model& model, const SwingStart
   out.step_time_s = T;
   if (T < settings.min_step_time_s) {
     out.ok = false;
-    out.message = kWhere + req + ": step time " + fmt_num(T) + " s is below the minimum " +
+    if (settings.describe_failures) out.message = kWhere + req() + ": step time " + fmt_num(T) + " s is below the minimum " +
                   fmt_num(settings.min_step_time_s) + " s (push-off speed too high for this step length)";
   }
   return out;
@@ -481,11 +483,11 @@ Reconstruction reconstruct_push_off_speed(const model::Model& model, const Swing
   if (const std::string e = check_start(model, start); !e.empty()) return failure(kWhere, e);
   if (!(step_time_s > 0.0) || !std::isfinite(step_time_s))
     return failure(kWhere, "step time " + fmt_num(step_time_s) + " s must be positive");
-  const std::string req = " (S " + fmt_num(step_length_m) + " m, T " + fmt_num(step_time_s) + " s)";
+  const auto req = [&] { return " (S " + fmt_num(step_length_m) + " m, T " + fmt_num(step_time_s) + " s)"; };
   Reconstruction out = solve_contact_for_step_length(model, start, posture, step_length_m);
   out.step_time_s = step_time_s;
   if (!out.ok) {
-    out.message = kWhere + req + ": " + out.message;
+    out.message = kWhere + req() + ": " + out.message;
     return out;
   }
   const double target = out.theta_contact_rad;
@@ -533,7 +535,7 @@ Reconstruction reconstruct_push_off_speed(const model::Model& model, const Swing
   }
   if (!converged) {
     out.ok = false;
-    out.message = kWhere + req + ": no push-off speed brings the CoM to its heel-contact angle " +
+    out.message = kWhere + req() + ": no push-off speed brings the CoM to its heel-contact angle " +
                   fmt_num(target * kRadToDeg) + " deg in T (Newton on the pendulum did not converge)";
     return out;
   }

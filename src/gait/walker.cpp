@@ -26,6 +26,13 @@ const char* to_string(Phase p) {
 
 namespace {
 
+// The per-sample re-plan of the swing: App. B's defaults, failures not described (discarded).
+constexpr ReconstructionSettings kQuietReplan = [] {
+  ReconstructionSettings s;
+  s.describe_failures = false;
+  return s;
+}();
+
 double thread_cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
@@ -83,7 +90,15 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   const double dt = ctrl.sample_time_s;
   auto samples_of = [dt](double t_s) { return std::max(1, static_cast<int>(std::lround(t_s / dt))); };  // ≥ 1
   const double dt_rec = 1.0 / settings.record_rate_hz;
-  res.trajectory.reserve(static_cast<std::size_t>(settings.record_rate_hz * 12.0));
+  // The result's records, reserved for the longest walk (settings.max_duration_s), so that
+  // the sample loop allocates nothing: one trajectory record per 1/record_rate s, one sample
+  // record per sample, at most one step per two samples, and the contact events (a few per
+  // step; more only when the contact chatters). Untouched reserved pages cost no memory.
+  const auto max_samples_reserved = static_cast<std::size_t>(settings.max_duration_s / dt) + 2;
+  res.trajectory.reserve(static_cast<std::size_t>(settings.record_rate_hz * settings.max_duration_s) + 2);
+  res.trajectory.events.reserve(4 * max_samples_reserved);
+  res.samples.reserve(max_samples_reserved);
+  res.steps.reserve(max_samples_reserved / 2 + 2);
 
   // phase state
   Phase phase = Phase::kSwing;
@@ -339,8 +354,8 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     if (ctrl.replan_swing_every_sample && phase == Phase::kSwing && samples_in_phase > 0 &&
         !gait.leg[swing].step_time_s) {
       const SwingStart ss = swing_start_from_state(m, st.s.x.head<kNq>(), st.s.x.tail<kNq>(), stance);
-      const Reconstruction r =
-          reconstruct_step_time(m, ss, contact_posture(), *gait.leg[swing].step_length_m, ss.com_vx_m_per_s);
+      const Reconstruction r = reconstruct_step_time(m, ss, contact_posture(), *gait.leg[swing].step_length_m,
+                                                     ss.com_vx_m_per_s, kQuietReplan);
       if (r.ok) planned_samples = samples_in_phase + samples_of(r.step_time_s);
     }
     build_problem(prob);

@@ -1,6 +1,7 @@
 // No heap allocation in the per-sample path: MatrixExponential, ZohDiscretizer,
 // step_responses, QdmcSolver::solve (structured H, both formulations, with and without move
-// blocking, constraints active, shrinking horizon) and SuccessiveQdmc::step.
+// blocking, constraints active, shrinking horizon) and SuccessiveQdmc::step; and a whole walk
+// of the basic gait, which allocates nothing after its start-up (here because the hooks are).
 //
 // How allocations are detected.  This test binary already replaces the global operator new
 // and malloc/calloc/realloc with counting versions (tests/control/test_qp.cpp; their counters
@@ -21,7 +22,9 @@
 
 #include "control/discretize.hpp"
 #include "control/qdmc.hpp"
+#include "config/run_config.hpp"
 #include "control/successive_qdmc.hpp"
+#include "gait/walker.hpp"
 #include "test_qdmc_plants.hpp"
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
@@ -244,6 +247,37 @@ TEST(QdmcAllocation, SuccessiveQdmcStep) {
   });
   EXPECT_EQ(ok, 24);
   EXPECT_NO_ALLOCATION(w, "SuccessiveQdmc::step");
+}
+
+// The whole closed loop — App. B's per-sample re-plan, the phase switches, the controller,
+// the free responses and the plant with its recording — allocates nothing after the walk's
+// start-up: a walk of the basic gait stopped at 4 s makes exactly the allocations of one
+// stopped at 2 s (both past the first cycle's heel contact, double support and toe-off), and
+// releases as many. (The result's records are reserved for WalkSettings::max_duration_s.)
+TEST(WalkAllocation, NothingAfterStartUp) {
+  REQUIRE_HOOKS();
+  const biped::config::RunConfig c =
+      biped::config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
+  auto walk_until = [&](double t_s, std::size_t& samples) {
+    return count_allocations([&] {
+      biped::gait::WalkSettings ws;
+      ws.max_duration_s = t_s;
+      const biped::gait::WalkResult r =
+          biped::gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+      samples = r.samples.size();
+      g_sink = r.t_end_s;
+    });
+  };
+  std::size_t n2 = 0, n4 = 0;
+  const Window w2 = walk_until(2.0, n2), w4 = walk_until(4.0, n4);
+  ASSERT_GT(n4, n2 + 100);  // the longer walk really ran longer (133 more samples)
+  // every block of the walk is released by its end: the frees count its allocations (through
+  // operator new as well as malloc), and the start-up does allocate, so the probe sees the walk
+  EXPECT_GT(w2.frees, 100);
+  EXPECT_EQ(w4.frees, w2.frees) << n2 << " vs " << n4 << " samples";
+  EXPECT_EQ(w4.mallocs, w2.mallocs);
+  EXPECT_EQ(w4.in_use_delta, 0);  // and keeps nothing (the first walk keeps its function-local
+                                  // statics, e.g. App. B's message prefixes: 12 kB measured)
 }
 
 }  // namespace
