@@ -15,7 +15,10 @@ Prints one line per start and a summary (mean, min, max good steps, how many sta
 six, and how many walked all their cycles), and the means of the gait's figures (speed, S, T,
 double support, V_TO, E_m) with their standard errors over the walks that walked all their
 cycles: the way to compare two settings of a chaotic walk. --json prints the same as one JSON
-object.
+object; --compare A.json B.json prints B's means against A's, in % of A's, with the standard
+error of the difference.
+
+    /usr/bin/python3 scripts/walk_robustness.py --compare A.json B.json
 Exit status 2 for bad arguments, 1 if biped could not be run.
 """
 import argparse
@@ -58,6 +61,34 @@ def ensemble_means(rows):
     return out
 
 
+def compare(a, b):
+    """Rows (descriptor, mean A, mean B, B − A in % of A, its standard error in %) of two
+    summaries' walked_means: B against A."""
+    rows = []
+    for k in DESCRIPTORS:
+        if k not in a or k not in b or a[k]["mean"] == 0:
+            continue
+        ma, mb = a[k]["mean"], b[k]["mean"]
+        se = (a[k]["sem"] ** 2 + b[k]["sem"] ** 2) ** 0.5
+        rows.append((k, ma, mb, 100.0 * (mb - ma) / abs(ma), 100.0 * se / abs(ma)))
+    return rows
+
+
+def print_compare(path_a, path_b):
+    try:
+        with open(path_a) as fa, open(path_b) as fb:
+            da, db = json.load(fa), json.load(fb)
+        wa, wb = da["walked_means"], db["walked_means"]
+    except (OSError, ValueError, KeyError) as e:
+        sys.stderr.write(f"walk_robustness.py --compare: {e}\n")
+        sys.exit(2)
+    print(f"A {path_a}: {da['starts_walked']}/{da['starts']} walked, good steps {da['mean_good_steps']:.2f}")
+    print(f"B {path_b}: {db['starts_walked']}/{db['starts']} walked, good steps {db['mean_good_steps']:.2f}")
+    print(f"  {'descriptor':22s} {'A':>10s} {'B':>10s} {'B - A':>9s} {'s.e.':>7s}")
+    for k, ma, mb, d, se in compare(wa, wb):
+        print(f"  {k:22s} {ma:10.4f} {mb:10.4f} {d:+8.2f}% {se:6.2f}%")
+
+
 def walk(biped, config, sets, speed, angle, workdir):
     out = os.path.join(workdir, f"walk_{speed}_{angle}.h5")
     cmd = [biped, "simulate", config, "--json", "-o", out]
@@ -79,7 +110,7 @@ def walk(biped, config, sets, speed, angle, workdir):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("config")
+    ap.add_argument("config", nargs="?")
     ap.add_argument("--set", action="append", default=[], metavar="key=value")
     ap.add_argument("--label", default="")
     ap.add_argument("--speeds", default="1.15,1.2,1.25,1.3,1.35")
@@ -88,7 +119,14 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--biped", default=os.path.join(os.path.dirname(__file__), "..", "build", "biped"))
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--compare", nargs=2, metavar=("A.json", "B.json"),
+                    help="compare two --json summaries: the walked means of B against A")
     a = ap.parse_args()
+    if a.compare:
+        print_compare(*a.compare)
+        return
+    if not a.config:
+        ap.error("a config is needed (or --compare A.json B.json)")
     try:
         speeds = [float(x) for x in a.speeds.split(",")]
         angles = [float(x) for x in a.angles.split(",")]

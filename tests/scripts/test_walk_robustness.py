@@ -5,6 +5,7 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(os.path.dirname(here))
@@ -27,6 +28,26 @@ assert m["walks"] == 3
 assert abs(m["mean_speed"]["mean"] - 1.2) < 1e-12 and abs(m["mean_speed"]["sem"] - 0.2 / 3 ** 0.5) < 1e-12, m
 assert abs(m["E_m"]["mean"] - 2.5) < 1e-12 and abs(m["E_m"]["sem"] - 0.5) < 1e-12, m  # None left out
 assert "step_time" not in m and walk_robustness.ensemble_means([]) == {"walks": 0}
+
+# --compare's rows: B against A in % of A, with the standard error of the difference
+a = {"walks": 2, "E_m": {"mean": 2.0, "sem": 0.03}, "mean_speed": {"mean": 1.0, "sem": 0.0}}
+b = {"walks": 3, "E_m": {"mean": 2.1, "sem": 0.04}}
+rows = walk_robustness.compare(a, b)
+assert len(rows) == 1 and rows[0][0] == "E_m", rows  # mean_speed is not in b
+k, ma, mb, d, se = rows[0]
+assert (ma, mb) == (2.0, 2.1) and abs(d - 5.0) < 1e-9 and abs(se - 2.5) < 1e-9, rows
+with tempfile.TemporaryDirectory() as tmp:
+    pa, pb = os.path.join(tmp, "a.json"), os.path.join(tmp, "b.json")
+    for path, w in ((pa, a), (pb, b)):
+        with open(path, "w") as f:
+            json.dump({"starts": 3, "starts_walked": w["walks"], "mean_good_steps": 1.0, "walked_means": w}, f)
+    r = subprocess.run([sys.executable, script, "--compare", pa, pb], capture_output=True, text=True)
+    assert r.returncode == 0 and "+5.00%" in r.stdout and "2.50%" in r.stdout, r.stdout + r.stderr
+    r = subprocess.run([sys.executable, script, "--compare", pa, os.path.join(tmp, "none.json")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2, r.returncode
+r = subprocess.run([sys.executable, script], capture_output=True, text=True)
+assert r.returncode == 2, r.returncode  # neither a config nor --compare
 
 cfg = os.path.join(root, "configs", "basic_gait.yaml")
 r = subprocess.run([sys.executable, script, cfg, "--speeds", "1.25", "--angles", "15", "--jobs", "1", "--json",
