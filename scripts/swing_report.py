@@ -8,7 +8,12 @@ A stance-ankle plantar-flexion moment M slows that pendulum by about M / (m l) (
 mass, l the ankle-CoM distance), so this table shows how far the walk departs from App. B's
 assumption and what it costs in time.
 
-Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json]
+Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json] [--push-off]
+
+--push-off: per push-off phase (double support, heel contact to the back toe's lift-off)
+instead: its duration, the CoM's horizontal speed at its start and end (V_TO), and the active
+moments of the back and front legs' hips, knees and ankles (mean, and with --json min and
+max): where a push-off gains or loses its speed, and which joints a torque limit holds.
 
 --skip N: leave out the first N swings from the mean row (default 2: the start's transient).
 Signs as in the HDF5 file (biped's: ankle torque < 0 is plantar flexion). Work is
@@ -59,6 +64,42 @@ def swings(run, np):
     return out
 
 
+JOINTS = ("hip", "knee", "ankle")
+
+
+def push_offs(run, np):
+    """One dict per push-off phase that ended (heel contact to the next toe-off)."""
+    t = run["time"][:]
+    u = run["u"][:]
+    vx = run["com_velocity"][:, 0]
+    steps = run["steps"]
+    out = []
+    for i in range(len(steps["t_heel_contact"])):
+        t0 = float(steps["t_heel_contact"][i])
+        t1 = float(steps["t_next_toe_off"][i])
+        if not (t0 > 0.0 and t1 > t0):
+            continue
+        m = (t >= t0) & (t <= t1)
+        if m.sum() < 2:
+            continue
+        front = int(steps["swing_side"][i])  # the leg that just landed
+        row = {"step": i + 1, "front_side": "left" if front else "right", "duration_s": t1 - t0,
+               "com_vx_start_m_per_s": float(vx[m][0]), "com_vx_end_m_per_s": float(vx[m][-1])}
+        for role, side in (("back", 1 - front), ("front", front)):
+            for j, name in enumerate(JOINTS):
+                col = u[m, 3 * side + j]
+                row["%s_%s_mean_Nm" % (role, name)] = float(col.mean())
+                row["%s_%s_min_Nm" % (role, name)] = float(col.min())
+                row["%s_%s_max_Nm" % (role, name)] = float(col.max())
+        out.append(row)
+    return out
+
+
+PUSH_OFF_COLUMNS = [("duration_s", "DS (s)", "%.3f"), ("com_vx_start_m_per_s", "vx HC", "%.2f"),
+                    ("com_vx_end_m_per_s", "vx TO", "%.2f")] + [
+    ("%s_%s_mean_Nm" % (role, name), "%s %s" % (role[0], name), "%.1f")
+    for role in ("back", "front") for name in JOINTS]
+
 COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("T_planned_s", "App. B T", "%.3f"),
            ("com_vx_toe_off_m_per_s", "vx TO", "%.2f"), ("com_vx_end_m_per_s", "vx end", "%.2f"),
            ("com_vx_mean_m_per_s", "vx mean", "%.2f"),
@@ -68,17 +109,19 @@ COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("T_planned_s", "App. B T", "%.3f"),
            ("stance_ankle_total_work_J", "W (J)", "%.1f")]
 
 
-def mean_row(rows, skip):
+def mean_row(rows, skip, columns=None, count="swings"):
+    columns = columns or COLUMNS
     kept = rows[skip:] if len(rows) > skip else rows
     if not kept:
         return None
-    return {key: sum(r[key] for r in kept) / len(kept) for key, _, _ in COLUMNS} | {"swings": len(kept)}
+    return {key: sum(r[key] for r in kept) / len(kept) for key, _, _ in columns} | {count: len(kept)}
 
 
 def main(argv):
     args = argv[1:]
     as_json = "--json" in args
-    args = [a for a in args if a != "--json"]
+    push_off = "--push-off" in args
+    args = [a for a in args if a not in ("--json", "--push-off")]
     skip = 2
     if "--skip" in args:
         k = args.index("--skip")
@@ -106,18 +149,20 @@ def main(argv):
         if "runs/0" not in f:
             print("swing_report.py: %s holds no runs/0 (a `biped simulate` file)" % args[0], file=sys.stderr)
             return 2
-        rows = swings(f["runs/0"], np)
-    mean = mean_row(rows, skip)
+        rows = (push_offs if push_off else swings)(f["runs/0"], np)
+    columns, kind, side_key = (PUSH_OFF_COLUMNS, "push_offs", "front_side") if push_off else \
+        (COLUMNS, "swings", "swing_side")
+    mean = mean_row(rows, skip, columns, kind)
     if as_json:
-        print(json.dumps({"swings": rows, "mean": mean, "skip": skip}, indent=1))
+        print(json.dumps({kind: rows, "mean": mean, "skip": skip}, indent=1))
         return 0
-    print("%-5s %-5s " % ("step", "leg") + " ".join("%8s" % h for _, h, _ in COLUMNS))
+    print("%-5s %-5s " % ("step", "front" if push_off else "leg") + " ".join("%8s" % h for _, h, _ in columns))
     for r in rows:
-        print("%-5d %-5s " % (r["step"], r["swing_side"]) +
-              " ".join("%8s" % (fmt % r[k]) for k, _, fmt in COLUMNS))
+        print("%-5d %-5s " % (r["step"], r[side_key]) +
+              " ".join("%8s" % (fmt % r[k]) for k, _, fmt in columns))
     if mean:
         print("%-11s " % ("mean %d on" % (skip + 1) if len(rows) > skip else "mean") +
-              " ".join("%8s" % (fmt % mean[k]) for k, _, fmt in COLUMNS))
+              " ".join("%8s" % (fmt % mean[k]) for k, _, fmt in columns))
     return 0
 
 

@@ -226,18 +226,19 @@ struct Plant::Sundials {
   void* cvode = nullptr;
 
   explicit Sundials(const IntegratorSettings& st) {
-    const bool eigen_lu = st.linear_solver != LinearSolverKind::kSundialsDense;
+    // the Eigen matrix serves both of biped's own solvers (with the analytic Jacobian)
+    const bool own_solver = st.linear_solver != LinearSolverKind::kSundialsDense;
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = N_VNew_Serial(kNx, ctx);
     if (!y) throw std::runtime_error("N_VNew_Serial failed");
     if (st.vector_ops == VectorOpsKind::kFixedLength) install_fixed_length_ops(y);  // before any clone
     N_VConst(0.0, y);
-    A = eigen_lu && st.jacobian == JacobianMethod::kAnalytic ? make_eigen_mat(ctx) : SUNDenseMatrix(kNx, kNx, ctx);
+    A = own_solver && st.jacobian == JacobianMethod::kAnalytic ? make_eigen_mat(ctx) : SUNDenseMatrix(kNx, kNx, ctx);
     if (!A) throw std::runtime_error("SUNDenseMatrix failed");
     LS = st.linear_solver == LinearSolverKind::kSchur  ? make_schur(ctx)
          : st.linear_solver == LinearSolverKind::kEigenLu ? make_eigen_lu(ctx)
                                                            : SUNLinSol_Dense(y, A, ctx);
-    if (!LS) throw std::runtime_error("SUNLinSol_Dense failed");
+    if (!LS) throw std::runtime_error("creating the linear solver failed");
     cvode = CVodeCreate(CV_BDF, ctx);
     if (!cvode) throw std::runtime_error("CVodeCreate failed");
   }

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """scripts/swing_report.py: its work integral and means on a synthetic file with known answers,
-then a real one-cycle walk of the basic gait (its rows against the file's own step records)."""
+then a real one-cycle walk of the basic gait (its rows against the file's own step records);
+the same for --push-off."""
 import json
 import os
 import subprocess
@@ -55,6 +56,9 @@ with tempfile.TemporaryDirectory() as tmp:
         s["t_heel_contact"] = [0.7, 1.4]
         s["swing_side"] = [1.0, 0.0]
         s["planned_step_time"] = [0.45, 0.38]
+        # push-offs: after step 1 (left landed at 0.7 s) to 0.85 s, after step 2 (right landed
+        # at 1.4 s) to 1.6 s; the second step's t_next_toe_off of 0 (the walk ended) is no push-off
+        s["t_next_toe_off"] = [0.85, 1.6]
     d = report(path, "--skip", "0")
     rows = d["swings"]
     assert len(rows) == 2, rows
@@ -72,6 +76,18 @@ with tempfile.TemporaryDirectory() as tmp:
     assert abs(d["mean"]["T_actual_s"] - 0.45) < 1e-12 and d["mean"]["swings"] == 2
     assert abs(report(path)["mean"]["T_actual_s"] - 0.45) < 1e-12  # skip 2 of 2: all kept
 
+    # --push-off: the back leg is the one that did not just land (right after step 1: column
+    # 2's −40 N m; left after step 2: column 5's −10), the front the other
+    d = report(path, "--push-off", "--skip", "0")
+    p1, p2 = d["push_offs"]
+    assert p1["front_side"] == "left" and p2["front_side"] == "right"
+    assert abs(p1["duration_s"] - 0.15) < 1e-12 and abs(p2["duration_s"] - 0.2) < 1e-12
+    assert p1["back_ankle_mean_Nm"] == -40.0 and p1["front_ankle_mean_Nm"] == -10.0, p1
+    assert p2["back_ankle_mean_Nm"] == -10.0 and p2["front_ankle_mean_Nm"] == -40.0, p2
+    assert p1["back_hip_mean_Nm"] == 0.0 and p1["back_ankle_min_Nm"] == p1["back_ankle_max_Nm"] == -40.0
+    assert abs(p1["com_vx_start_m_per_s"] - 1.07) < 1e-9 and abs(p1["com_vx_end_m_per_s"] - 1.085) < 1e-9
+    assert d["mean"]["push_offs"] == 2 and abs(d["mean"]["duration_s"] - 0.175) < 1e-12
+
     # A real walk: one row per landed step, T as the step records give it.
     out = os.path.join(tmp, "walk.h5")
     r = subprocess.run([biped, "simulate", os.path.join(root, "configs", "basic_gait.yaml"), "-o", out,
@@ -85,6 +101,15 @@ with tempfile.TemporaryDirectory() as tmp:
     for row, (t0, t1) in zip(d["swings"], landed):
         assert abs(row["T_actual_s"] - (t1 - t0)) < 1e-12
         assert 0.2 < row["T_actual_s"] < 1.0 and 0.5 < row["com_vx_toe_off_m_per_s"] < 2.0, row
+    # its push-offs: one per landed step followed by a toe-off, as long as the double support
+    d = report(out, "--push-off")
+    with h5py.File(out, "r") as f:
+        s = f["runs/0/steps"]
+        ds = [b - a for a, b in zip(s["t_heel_contact"][:], s["t_next_toe_off"][:]) if a > 0 and b > a]
+    assert len(d["push_offs"]) == len(ds) >= 1, (d["push_offs"], ds)
+    for row, dur in zip(d["push_offs"], ds):
+        assert abs(row["duration_s"] - dur) < 1e-12 and 0.1 < dur < 0.3, row
+        assert row["back_ankle_min_Nm"] <= row["back_ankle_mean_Nm"] <= row["back_ankle_max_Nm"]
 
     # usage errors
     for bad in ([], [path, "--skip"], [path, "--skip", "x"], [os.path.join(tmp, "missing.h5")]):
