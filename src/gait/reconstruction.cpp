@@ -469,8 +469,9 @@ Reconstruction reconstruct_step_time(const model::Model& model, const SwingStart
   out.step_time_s = T;
   if (T < settings.min_step_time_s) {
     out.ok = false;
-    if (settings.describe_failures) out.message = kWhere + req() + ": step time " + fmt_num(T) + " s is below the minimum " +
-                  fmt_num(settings.min_step_time_s) + " s (push-off speed too high for this step length)";
+    if (settings.describe_failures)
+      out.message = kWhere + req() + ": step time " + fmt_num(T) + " s is below the minimum " +
+                    fmt_num(settings.min_step_time_s) + " s (push-off speed too high for this step length)";
   }
   return out;
 }

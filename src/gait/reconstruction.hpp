@@ -130,10 +130,11 @@ struct ReconstructionSettings {
   double pendulum_step_s = 1e-3;  // RK4 step h (error: see the header comment)
   double min_step_time_s = 0.05;  // accepted range of T (reconstruct_step_time)
   double max_step_time_s = 1.5;
-  // false: reconstruct_step_time leaves the message of a T out of range (or of a step length
-  // the leg cannot reach) empty instead of formatting it: the walker's per-sample re-plan of
-  // the swing, which discards failures (near the swing's end T falls below its minimum at
-  // every sample), then allocates nothing.
+  // false: reconstruct_step_time does not format its own failure messages (a T out of range
+  // leaves the message empty; a step length the leg cannot reach keeps only the contact
+  // solver's message, unprefixed): the walker's per-sample re-plan of the swing, which
+  // discards failures (near the swing's end T falls below its minimum at every sample), then
+  // allocates nothing.
   bool describe_failures = true;
 };
 

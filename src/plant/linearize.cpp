@@ -50,8 +50,8 @@ namespace {
 // The state Jacobian A = ∂F/∂x by AD of mass_and_forces (linearize.hpp); returns the Cholesky
 // factor of M(q) and writes q̈ for the callers that need them.
 model::FixedCholesky<kNq> state_jacobian_ad(const model::Model& m, const XVec& x, const model::ContactState& cs,
-                                           const model::PlantInput& in,
-                                           Eigen::Matrix<double, kNx, kNx>& A, model::VecQd& qdd) {
+                                            const model::PlantInput& in,
+                                            Eigen::Matrix<double, kNx, kNx>& A, model::VecQd& qdd) {
   // seed: q_i and q̇_i carry unit derivatives in directions i and 9 + i
   model::VecQ<AD> q, qd;
   for (int i = 0; i < kNq; ++i) {

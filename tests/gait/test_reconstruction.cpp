@@ -303,6 +303,41 @@ TEST(ReconstructionFailure, ImpossibleRequestsAreStatuses) {
               fall.message.c_str());
 }
 
+// describe_failures = false (the walker's per-sample re-plan): the same answers and statuses,
+// without the formatted messages of reconstruct_step_time's own failures.
+TEST(ReconstructionFailure, UndescribedFailuresKeepTheirStatus) {
+  const model::Model m = model::default_model();
+  const gait::ContactPosture ps;
+  const gait::SwingStart st = make_start(m);
+  gait::ReconstructionSettings quiet;
+  quiet.describe_failures = false;
+  const gait::Reconstruction ok = gait::reconstruct_step_time(m, st, ps, 0.75, 1.25, quiet);
+  const gait::Reconstruction ok_loud = gait::reconstruct_step_time(m, st, ps, 0.75, 1.25);
+  ASSERT_TRUE(ok.ok && ok_loud.ok);
+  EXPECT_EQ(ok.step_time_s, ok_loud.step_time_s);
+  const gait::Reconstruction slow = gait::reconstruct_step_time(m, st, ps, 0.75, 0.05, quiet);
+  EXPECT_FALSE(slow.ok);
+  EXPECT_TRUE(slow.message.empty()) << slow.message;
+  gait::SwingStart ahead = st;
+  ahead.com_m.x() = st.ankle_m.x() + 0.3;
+  EXPECT_FALSE(gait::reconstruct_step_time(m, ahead, ps, 0.2, 1.25, quiet).ok);
+  // a T below the minimum: the loud one says so, the quiet one keeps T and the status
+  gait::ReconstructionSettings high_min = quiet;
+  high_min.min_step_time_s = 1.0;
+  const gait::Reconstruction short_q = gait::reconstruct_step_time(m, st, ps, 0.75, 1.25, high_min);
+  high_min.describe_failures = true;
+  const gait::Reconstruction short_l = gait::reconstruct_step_time(m, st, ps, 0.75, 1.25, high_min);
+  EXPECT_FALSE(short_q.ok || short_l.ok);
+  EXPECT_EQ(short_q.step_time_s, ok.step_time_s);
+  EXPECT_TRUE(short_q.message.empty());
+  EXPECT_NE(short_l.message.find("below the minimum"), std::string::npos) << short_l.message;
+  // out of reach: only the contact solver's message, unprefixed
+  const gait::Reconstruction far = gait::reconstruct_step_time(m, st, ps, 2.5, 1.25, quiet);
+  EXPECT_FALSE(far.ok);
+  EXPECT_NE(far.message.find("out of reach"), std::string::npos);
+  EXPECT_EQ(far.message.find("reconstruct_step_time"), std::string::npos) << far.message;
+}
+
 // ---- swing starts from a state --------------------------------------------------------------------
 
 TEST(ReconstructionSwingStart, FromStateAndPredictedAtToeOff) {
