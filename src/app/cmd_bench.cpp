@@ -1,4 +1,5 @@
-// biped bench [CONFIG] [--set key=value ...] [--json] [--repeat N]: what one walk costs.
+// biped bench [CONFIG] [--set key=value ...] [--json] [--repeat N] [--against key=value ...]:
+// what one walk costs.
 //
 // Runs the walk of CONFIG (default configs/basic_gait.yaml; controller.type must be qdmc)
 // N times in this process, writing no file, and reports for the fastest run (the smallest
@@ -19,6 +20,15 @@
 //     the gait can be read beside its effect on CPU (--set controller.move_blocks=4 ...).
 // Every repeat must give the same steps bit for bit (the walk is deterministic); the report
 // says whether it did.
+//
+// --against key=value (repeatable): a baseline, the same config with these overrides on top
+// (say, the straightforward method: --against integrator.linear_solver=eigen_lu). Its walks
+// alternate with the main ones (main, baseline, main, ...), so that both see the machine in
+// the same state, and the report adds the baseline's figures and the ratios baseline / main of
+// CPU per simulated second and per cycle, with both walks' outcome and mean step length, step
+// time and V_TO over their landed steps from the third on. A rounding-level difference makes
+// another walk (README "Performance"): judge the gait figures over many starts
+// (scripts/walk_robustness.py --compare), not by this one pair.
 //
 // Exit codes (app/commands.hpp): 0 the walks ran (walked or fell: a fall is a figure, not a
 // failure of the benchmark); 1 a walk failed numerically; 2 bad input (config, flag, a
@@ -87,6 +97,7 @@ double ratio(double a, double b) { return b > 0 ? a / b : std::nan(""); }
 struct Report {
   std::string config;
   std::vector<std::string> overrides;
+  std::vector<std::string> against;  // the baseline's extra overrides (a baseline report)
   int repeat = 1;
   bool identical = true;
   std::vector<double> cpu_each_s;
@@ -107,6 +118,72 @@ Report derive(Report r) {
 }
 
 double step_time(const gait::StepRecord& s) { return s.t_heel_contact_s - s.t_toe_off_s; }
+
+// Means of S, T and V_TO over the landed steps from the third on (the start's transient out);
+// NaN when there are none.
+struct StepMeans {
+  double step_length_m = std::nan(""), step_time_s = std::nan(""), push_off_speed_m_per_s = std::nan("");
+  int steps = 0;
+};
+StepMeans step_means(const std::vector<gait::StepRecord>& steps) {
+  StepMeans m;
+  double s = 0, t = 0, v = 0;
+  for (std::size_t i = 2; i < steps.size(); ++i) {
+    if (steps[i].t_heel_contact_s <= 0) continue;
+    s += steps[i].step_length_m;
+    t += step_time(steps[i]);
+    v += steps[i].push_off_speed_m_per_s;
+    ++m.steps;
+  }
+  if (m.steps > 0) {
+    m.step_length_m = s / m.steps;
+    m.step_time_s = t / m.steps;
+    m.push_off_speed_m_per_s = v / m.steps;
+  }
+  return m;
+}
+
+std::string comparison_json(const Report& main, const Report& base) {
+  const StepMeans a = step_means(main.best.steps), b = step_means(base.best.steps);
+  std::string j = "\"against\": {\"overrides\": [";
+  for (std::size_t i = 0; i < base.against.size(); ++i) j += (i ? ", " : "") + json::string(base.against[i]);
+  j += "], \"cpu_seconds_each\": [";
+  for (std::size_t i = 0; i < base.cpu_each_s.size(); ++i) j += (i ? ", " : "") + json::number(base.cpu_each_s[i]);
+  j += "], ";
+  j += fmt::format("\"identical\": {}, \"status\": {}, \"t_end\": {}, \"steps_landed\": {}, \"cycles\": {}, ",
+                   json::boolean(base.identical), json::string(base.best.status), json::number(base.best.t_end_s),
+                   json::integer(base.best.steps_landed), json::integer(base.best.cycles));
+  j += fmt::format("\"cpu_seconds\": {}, \"cpu_per_simulated_second\": {}, \"cpu_per_cycle\": {}, ",
+                   json::number(base.best.cpu_s), json::number(base.cpu_per_sim_s), json::number(base.cpu_per_cycle_s));
+  j += fmt::format("\"ratio_cpu_per_simulated_second\": {}, \"ratio_cpu_per_cycle\": {}, ",
+                   json::number(ratio(base.cpu_per_sim_s, main.cpu_per_sim_s)),
+                   json::number(ratio(base.cpu_per_cycle_s, main.cpu_per_cycle_s)));
+  j += fmt::format("\"mean_step_length\": [{}, {}], \"mean_step_time\": [{}, {}], \"mean_push_off_speed\": [{}, {}]}}",
+                   json::number(a.step_length_m), json::number(b.step_length_m), json::number(a.step_time_s),
+                   json::number(b.step_time_s), json::number(a.push_off_speed_m_per_s),
+                   json::number(b.push_off_speed_m_per_s));
+  return j;
+}
+
+std::string comparison_table(const Report& main, const Report& base) {
+  const StepMeans a = step_means(main.best.steps), b = step_means(base.best.steps);
+  std::string t = "  against        ";
+  for (const auto& o : base.against) t += fmt::format(" --set {}", o);
+  t += fmt::format("\n                  (its {} walks alternating with these; CPU each:", base.repeat);
+  for (double c : base.cpu_each_s) t += fmt::format(" {:.3f}", c);
+  t += fmt::format(" s; steps {})\n", base.identical ? "bit-identical" : "DIFFER between runs");
+  t += fmt::format("    per simulated s {:.3f} against {:.3f} CPU s: x{:.2f}\n", main.cpu_per_sim_s, base.cpu_per_sim_s,
+                   ratio(base.cpu_per_sim_s, main.cpu_per_sim_s));
+  t += fmt::format("    per cycle       {:.3f} against {:.3f} CPU s: x{:.2f}\n", main.cpu_per_cycle_s,
+                   base.cpu_per_cycle_s, ratio(base.cpu_per_cycle_s, main.cpu_per_cycle_s));
+  t += fmt::format("    outcome         {} ({} cycles) against {} ({} cycles)\n", main.best.status, main.best.cycles,
+                   base.best.status, base.best.cycles);
+  t += fmt::format("    steps 3 on      S {:.4f} / {:.4f} m, T {:.4f} / {:.4f} s, V_TO {:.4f} / {:.4f} m/s ({} / {} steps)\n",
+                   a.step_length_m, b.step_length_m, a.step_time_s, b.step_time_s, a.push_off_speed_m_per_s,
+                   b.push_off_speed_m_per_s, a.steps, b.steps);
+  t += "                  (one walk each: compare gait figures over many starts, scripts/walk_robustness.py --compare)\n";
+  return t;
+}
 
 std::string to_json(const Report& r) {
   const RunFigures& b = r.best;
@@ -220,57 +297,97 @@ std::string to_table(const Report& r) {
 
 }  // namespace
 
-int run_bench(const BenchArgs& a) {
-  config::RunConfig c;
-  if (!load_config(a.config, a.overrides, c)) return kExitBadInput;
+namespace {
+
+RunFigures run_once(const config::RunConfig& c, const gait::WalkSettings& ws) {
+  const auto w0 = std::chrono::steady_clock::now();
+  gait::WalkResult r = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  RunFigures f;
+  f.cpu_s = r.cpu_seconds;
+  f.wall_s = wall;
+  f.t_end_s = r.t_end_s;
+  f.samples = static_cast<long>(r.samples.size());
+  for (const auto& s : r.steps) {
+    if (s.t_heel_contact_s > 0) ++f.steps_landed;
+    if (s.complete) ++f.steps_complete;
+  }
+  f.cycles = r.cycles_completed;
+  f.status = r.status;
+  f.message = r.message;
+  f.timing = r.timing;
+  f.plant = r.plant_stats;
+  f.prediction = r.prediction_stats;
+  f.steps = std::move(r.steps);
+  return f;
+}
+
+// Adds the i-th walk to the report: the fastest is kept, every one must repeat the first.
+void add_run(Report& rep, RunFigures f, int i) {
+  rep.cpu_each_s.push_back(f.cpu_s);
+  if (i == 0) {
+    rep.best = std::move(f);
+    return;
+  }
+  rep.identical = rep.identical && same_steps(rep.best.steps, f.steps) && rep.best.t_end_s == f.t_end_s;
+  if (f.cpu_s < rep.best.cpu_s) rep.best = std::move(f);
+}
+
+bool load_bench_config(const std::string& path, const std::vector<std::string>& overrides, config::RunConfig& c) {
+  if (!load_config(path, overrides, c)) return false;
   if (c.controller.type != config::ControllerType::kQdmc) {
     std::fprintf(stderr, "%s: controller.type: biped bench times the walking controller; expected qdmc\n",
-                 a.config.c_str());
-    return kExitBadInput;
+                 path.c_str());
+    return false;
   }
+  return true;
+}
 
-  Report rep;
-  rep.config = a.config;
+}  // namespace
+
+int run_bench(const BenchArgs& a) {
+  config::RunConfig c, cb;
+  if (!load_bench_config(a.config, a.overrides, c)) return kExitBadInput;
+  const bool with_baseline = !a.against.empty();
+  std::vector<std::string> base_overrides = a.overrides;
+  base_overrides.insert(base_overrides.end(), a.against.begin(), a.against.end());
+  if (with_baseline && !load_bench_config(a.config, base_overrides, cb)) return kExitBadInput;
+
+  Report rep, base;
+  rep.config = base.config = a.config;
   rep.overrides = a.overrides;
-  rep.repeat = a.repeat;
+  base.overrides = base_overrides;
+  base.against = a.against;
+  rep.repeat = base.repeat = a.repeat;
   rep.rss_before_kib = peak_rss_kib();
   gait::WalkSettings ws;  // as biped simulate: the trajectory at ≥ 1 kHz
   ws.record_rate_hz = std::max(1000.0, c.simulation.record_rate_Hz);
+  gait::WalkSettings wsb = ws;
+  wsb.record_rate_hz = std::max(1000.0, cb.simulation.record_rate_Hz);
   bool failed = false;
   for (int i = 0; i < a.repeat; ++i) {
-    const auto w0 = std::chrono::steady_clock::now();
-    gait::WalkResult r = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    RunFigures f;
-    f.cpu_s = r.cpu_seconds;
-    f.wall_s = wall;
-    f.t_end_s = r.t_end_s;
-    f.samples = static_cast<long>(r.samples.size());
-    for (const auto& s : r.steps) {
-      if (s.t_heel_contact_s > 0) ++f.steps_landed;
-      if (s.complete) ++f.steps_complete;
-    }
-    f.cycles = r.cycles_completed;
-    f.status = r.status;
-    f.message = r.message;
-    f.timing = r.timing;
-    f.plant = r.plant_stats;
-    f.prediction = r.prediction_stats;
-    f.steps = std::move(r.steps);
+    RunFigures f = run_once(c, ws);
     failed = failed || f.status == "failed";
-    rep.cpu_each_s.push_back(f.cpu_s);
-    if (i == 0) {
-      rep.best = std::move(f);
-    } else {
-      rep.identical = rep.identical && same_steps(rep.best.steps, f.steps) && rep.best.t_end_s == f.t_end_s;
-      if (f.cpu_s < rep.best.cpu_s) rep.best = std::move(f);
+    add_run(rep, std::move(f), i);
+    if (with_baseline) {  // alternating: both see the machine alike
+      RunFigures g = run_once(cb, wsb);
+      failed = failed || g.status == "failed";
+      add_run(base, std::move(g), i);
     }
   }
   rep.rss_after_kib = peak_rss_kib();
   rep = derive(std::move(rep));
-  const std::string text = a.json ? to_json(rep) : to_table(rep);
+  if (with_baseline) base = derive(std::move(base));
+  std::string text = a.json ? to_json(rep) : to_table(rep);
+  if (with_baseline) {
+    if (a.json)
+      text = text.substr(0, text.rfind('}')) + ", " + comparison_json(rep, base) + "}\n";
+    else
+      text += comparison_table(rep, base);
+  }
   std::fputs(text.c_str(), stdout);
-  if (!rep.identical) std::fprintf(stderr, "biped bench: the repeated walks differ: the walk is not deterministic\n");
+  if (!rep.identical || (with_baseline && !base.identical))
+    std::fprintf(stderr, "biped bench: the repeated walks differ: the walk is not deterministic\n");
   if (failed) std::fprintf(stderr, "biped bench: a walk failed: %s\n", rep.best.message.c_str());
   return failed ? kExitRunFailed : kExitOk;
 }

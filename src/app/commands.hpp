@@ -53,6 +53,7 @@ struct BenchArgs {
   std::vector<std::string> overrides;  // --set key=value
   bool json = false;
   int repeat = 1;  // --repeat: walks in this process; the fastest is reported
+  std::vector<std::string> against;  // --against key=value: a baseline's extra overrides
 };
 int run_bench(const BenchArgs& a);  // app/cmd_bench.cpp
 

@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
   bench->add_option("config", bench_args.config, "Config YAML (default configs/basic_gait.yaml)");
   bench->add_option("--set", bench_args.overrides, "Override a config key: --set controller.move_blocks=4");
   bench->add_flag("--json", bench_args.json, "One JSON object on stdout");
+  bench->add_option("--against", bench_args.against,
+                    "A baseline: the same config with this override on top, its walks alternating with "
+                    "the main ones; prints both and the ratios: --against integrator.linear_solver=eigen_lu");
   bench->add_option("--repeat", bench_args.repeat, "Walks to run; the fastest is reported (default 1)")
       ->check(CLI::Range(1, 1000));
 

@@ -101,3 +101,41 @@ TEST(BenchCli, BadInputExitsTwo) {
   EXPECT_EQ(m.rc, 2) << m.err;
   EXPECT_NE(m.err.find("does_not_exist.yaml"), std::string::npos) << m.err;
 }
+
+// --against: a baseline's walks alternate with the main ones; the report adds its figures and
+// the ratios. Against the default's own value the two are the same walk (the same mean step
+// figures, bit for bit); against eigen_lu the ratio is the baseline's CPU over the main's.
+TEST(BenchCli, AgainstABaseline) {
+  const Result same = run_bench("--set gait.cycles=1 --against integrator.linear_solver=schur --json");
+  ASSERT_EQ(same.rc, 0) << same.err << same.out;
+  const std::size_t at = same.out.find("\"against\": {");
+  ASSERT_NE(at, std::string::npos) << same.out;
+  const std::regex pair("\"mean_step_length\": \\[([^,]+), ([^\\]]+)\\]");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(same.out, m, pair)) << same.out;
+  EXPECT_EQ(m[1].str(), m[2].str());  // the same config: the same walk
+
+  const Result r = run_bench("--set gait.cycles=1 --repeat 2 --against integrator.linear_solver=eigen_lu "
+                             "--against controller.prediction.linear_solver=eigen_lu --json");
+  ASSERT_EQ(r.rc, 0) << r.err << r.out;
+  const std::size_t b = r.out.find("\"against\": {");
+  ASSERT_NE(b, std::string::npos) << r.out;
+  const std::string base = r.out.substr(b);
+  EXPECT_NE(base.find("\"overrides\": [\"integrator.linear_solver=eigen_lu\", "
+                      "\"controller.prediction.linear_solver=eigen_lu\"]"),
+            std::string::npos)
+      << base;
+  EXPECT_TRUE(std::regex_search(base, std::regex("\"cpu_seconds_each\": \\[[0-9.e+-]+, [0-9.e+-]+\\]"))) << base;
+  const double main_cycle = json_number(r.out, "cpu_per_cycle"), base_cycle = json_number(base, "cpu_per_cycle");
+  ASSERT_GT(main_cycle, 0.0);
+  ASSERT_GT(base_cycle, 0.0);
+  EXPECT_NEAR(json_number(base, "ratio_cpu_per_cycle"), base_cycle / main_cycle, 1e-12 * base_cycle / main_cycle);
+
+  const Result t = run_bench("--set gait.cycles=1 --against integrator.linear_solver=eigen_lu");
+  ASSERT_EQ(t.rc, 0) << t.err;
+  for (const char* s : {"against", "--set integrator.linear_solver=eigen_lu", "per cycle", "steps 3 on"})
+    EXPECT_NE(t.out.find(s), std::string::npos) << s << " missing in " << t.out;
+  const Result bad = run_bench("--set gait.cycles=1 --against integrator.nope=1");
+  EXPECT_EQ(bad.rc, 2);
+  EXPECT_NE(bad.err.find("integrator.nope"), std::string::npos) << bad.err;
+}
