@@ -15,7 +15,8 @@ instead: its duration, the CoM's horizontal speed at its start and end (V_TO), a
 moments of the back and front legs' hips, knees and ankles (mean, and with --json min and
 max): where a push-off gains or loses its speed, and which joints a torque limit holds.
 
---skip N: leave out the first N swings from the mean row (default 2: the start's transient).
+--skip N: leave out the first N swings (or push-offs) from the mean row (default 2: the
+start's transient); when there are no more than N, the mean row is over all of them.
 Signs as in the HDF5 file (biped's: ankle torque < 0 is plantar flexion). Work is
 integral(moment x joint angular velocity) over the swing, the angular velocity from the
 recorded joint angles (central differences). Exit code 2 on a usage or open error.

@@ -127,7 +127,8 @@ TEST(GaitWalk, DoubleSupportEndsAtTheBackToesLiftOff) {
   auto back_on_ground_at_end = [](const gait::WalkResult& r, const gait::StepRecord& s) {
     const auto& mode = r.trajectory.contact_mode[sample_at(r.trajectory, s.t_next_toe_off_s)];
     const int back = s.swing_side == model::kLeft ? model::kRight : model::kLeft;  // the landed leg is in front
-    return mode[model::heel_of(back)] != 0 || mode[model::ball_of(back)] != 0;
+    constexpr auto air = static_cast<std::uint8_t>(model::ContactMode::kAir);  // the record's code
+    return mode[model::heel_of(back)] != air || mode[model::ball_of(back)] != air;
   };
   const double planned_s = 0.17;
   const gait::WalkResult on =
