@@ -295,10 +295,6 @@ std::string to_table(const Report& r) {
   return t + "\n";
 }
 
-}  // namespace
-
-namespace {
-
 RunFigures run_once(const config::RunConfig& c, const gait::WalkSettings& ws) {
   const auto w0 = std::chrono::steady_clock::now();
   gait::WalkResult r = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);

@@ -170,7 +170,7 @@ void visit(V& v, plant::IntegratorSettings& s) {
                 "the same partial-pivoting LU by Eigen's fixed-size 18 × 18 PartialPivLU"},
                {"schur", plant::LinearSolverKind::kSchur,
                 "the same systems by their block structure: a 9 × 9 LU of the Schur complement"}},
-           "the dense solver of CVODE's Newton systems (the two differ by rounding)");
+           "the dense solver of CVODE's Newton systems (the three differ by rounding)");
   v.choice("vector_ops", s.vector_ops,
            Choices<plant::VectorOpsKind>{
                {"serial", plant::VectorOpsKind::kSerial, "SUNDIALS' serial N_Vector as it comes"},

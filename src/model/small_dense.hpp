@@ -93,8 +93,9 @@ class FixedPivotedLu {
   using Vec = Eigen::Matrix<double, N, 1>;
 
   // 0 on success; k + 1 when the k-th pivot is zero or not finite (singular), as SUNDIALS'
-  // dense LU reports it.
-  int compute(const Mat& a) {
+  // dense LU reports it. `a` may be an expression: it is evaluated into the factor's storage.
+  template <typename Derived>
+  int compute(const Eigen::MatrixBase<Derived>& a) {
     lu_ = a;
     for (int k = 0; k < N; ++k) {
       int p = k;

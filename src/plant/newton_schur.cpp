@@ -5,7 +5,7 @@ namespace biped::plant {
 
 namespace {
 // Is the upper half of m exactly [I cI]? Sets c.
-bool has_newton_structure(const NewtonSchur::Mat18& m, double& c) {
+bool has_newton_structure(const Eigen::Ref<const NewtonSchur::Mat18>& m, double& c) {
   constexpr int n = model::kNq;
   c = m(0, n);
   for (int col = 0; col < model::kNx; ++col) {
@@ -18,7 +18,7 @@ bool has_newton_structure(const NewtonSchur::Mat18& m, double& c) {
 }
 }  // namespace
 
-int NewtonSchur::setup(const Mat18& m) {
+int NewtonSchur::setup(const Eigen::Ref<const Mat18>& m) {
   structured_ = has_newton_structure(m, c_);
   if (!structured_) return full_.compute(m);
   C_ = m.bottomLeftCorner<kN, kN>();

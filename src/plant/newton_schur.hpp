@@ -31,8 +31,9 @@ class NewtonSchur {
   using Mat18 = Eigen::Matrix<double, model::kNx, model::kNx>;
   using Vec18 = Eigen::Matrix<double, model::kNx, 1>;
 
-  // Factors M (column-major 18 × 18). 0 on success, else k + 1 for a zero pivot k (singular).
-  int setup(const Mat18& m);
+  // Factors M (column-major 18 × 18; a Map of CVODE's matrix is not copied). 0 on success,
+  // else k + 1 for a zero pivot k (singular).
+  int setup(const Eigen::Ref<const Mat18>& m);
   // x = M⁻¹ b; x and b may be the same vector.
   void solve(const double* b, double* x) const;
   // Whether the last setup used the block structure.

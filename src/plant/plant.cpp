@@ -115,105 +115,71 @@ double* matrix_data(SUNMatrix A) {
   return SUNMatGetID(A) == SUNMATRIX_DENSE ? SUNDenseMatrix_Data(A) : mat_of(A).data();
 }
 
-struct EigenLuContent {
+// kEigenLu's factorization, in the interface NewtonSchur has (setup → 0 or the first zero
+// pivot k + 1; solve b → x, which may be the same vector).
+struct EigenLu18 {
   Eigen::PartialPivLU<Mat18> lu;
-  sunindextype last_flag = 0;
-};
-EigenLuContent& lu_content(SUNLinearSolver S) { return *static_cast<EigenLuContent*>(S->content); }
-
-SUNLinearSolver_Type eigen_lu_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID eigen_lu_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-int eigen_lu_initialize(SUNLinearSolver S) {
-  lu_content(S).last_flag = 0;
-  return SUNLS_SUCCESS;
-}
-int eigen_lu_setup(SUNLinearSolver S, SUNMatrix A) {
-  EigenLuContent& c = lu_content(S);
-  c.lu.compute(Eigen::Map<const Mat18>(matrix_data(A)));
-  // a zero pivot: singular (recoverable, as SUNLinSol_Dense reports it)
-  const auto d = c.lu.matrixLU().diagonal();
-  for (int i = 0; i < kNx; ++i) {
-    if (d[i] == 0.0 || !std::isfinite(d[i])) {
-      c.last_flag = i + 1;
-      return SUNLS_LUFACT_FAIL;
-    }
+  int setup(const Eigen::Ref<const Mat18>& m) {
+    lu.compute(m);
+    const auto d = lu.matrixLU().diagonal();
+    for (int i = 0; i < kNx; ++i)
+      if (d[i] == 0.0 || !std::isfinite(d[i])) return i + 1;
+    return 0;
   }
-  c.last_flag = 0;
-  return SUNLS_SUCCESS;
-}
-int eigen_lu_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
-  Eigen::Map<Vec18>(N_VGetArrayPointer(x)) = lu_content(S).lu.solve(Eigen::Map<const Vec18>(N_VGetArrayPointer(b)));
-  lu_content(S).last_flag = 0;
-  return SUNLS_SUCCESS;
-}
-sunindextype eigen_lu_last_flag(SUNLinearSolver S) { return lu_content(S).last_flag; }
-int eigen_lu_free(SUNLinearSolver S) {
-  if (!S) return SUNLS_SUCCESS;
-  delete static_cast<EigenLuContent*>(S->content);
-  S->content = nullptr;
-  SUNLinSolFreeEmpty(S);
-  return SUNLS_SUCCESS;
-}
-
-// IntegratorSettings::linear_solver = kSchur: the same Newton systems solved through their
-// block structure, a 9 × 9 LU of the Schur complement (newton_schur.hpp).
-struct SchurContent {
-  NewtonSchur solver;
-  sunindextype last_flag = 0;
+  void solve(const double* b, double* x) const {
+    Eigen::Map<Vec18> xv(x);
+    xv = lu.solve(Eigen::Map<const Vec18>(b));
+  }
 };
-SchurContent& schur_content(SUNLinearSolver S) { return *static_cast<SchurContent*>(S->content); }
 
-int schur_initialize(SUNLinearSolver S) {
-  schur_content(S).last_flag = 0;
-  return SUNLS_SUCCESS;
-}
-int schur_setup(SUNLinearSolver S, SUNMatrix A) {
-  SchurContent& s = schur_content(S);
-  s.last_flag = s.solver.setup(Eigen::Map<const Mat18>(matrix_data(A)));
-  return s.last_flag == 0 ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;  // singular: recoverable
-}
-int schur_solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
-  SchurContent& s = schur_content(S);
-  s.solver.solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
-  s.last_flag = 0;
-  return SUNLS_SUCCESS;
-}
-sunindextype schur_last_flag(SUNLinearSolver S) { return schur_content(S).last_flag; }
-int schur_free(SUNLinearSolver S) {
-  if (!S) return SUNLS_SUCCESS;
-  delete static_cast<SchurContent*>(S->content);
-  S->content = nullptr;
-  SUNLinSolFreeEmpty(S);
-  return SUNLS_SUCCESS;
-}
+// A SUNDIALS direct linear solver around a Factorization (EigenLu18 or NewtonSchur): CVODE's
+// matrix is factored at setup, a zero pivot reported as SUNLinSol_Dense does (recoverable:
+// CVODE retries with a smaller step).
+template <class Factorization>
+struct DirectSolver {
+  Factorization f;
+  sunindextype last_flag = 0;
 
-SUNLinearSolver make_schur(SUNContext ctx) {
-  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
-  if (!S) return nullptr;
-  S->ops->gettype = eigen_lu_type;
-  S->ops->getid = eigen_lu_id;
-  S->ops->initialize = schur_initialize;
-  S->ops->setup = schur_setup;
-  S->ops->solve = schur_solve;
-  S->ops->lastflag = schur_last_flag;
-  S->ops->free = schur_free;
-  S->content = new SchurContent;
-  return S;
-}
-
-SUNLinearSolver make_eigen_lu(SUNContext ctx) {
-  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
-  if (!S) return nullptr;
-  S->ops->gettype = eigen_lu_type;
-  S->ops->getid = eigen_lu_id;
-  S->ops->initialize = eigen_lu_initialize;
-  S->ops->setup = eigen_lu_setup;
-  S->ops->solve = eigen_lu_solve;
-  S->ops->lastflag = eigen_lu_last_flag;
-  S->ops->free = eigen_lu_free;
-  S->content = new EigenLuContent;
-  return S;
-}
+  static DirectSolver& of(SUNLinearSolver S) { return *static_cast<DirectSolver*>(S->content); }
+  static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+  static int initialize(SUNLinearSolver S) {
+    of(S).last_flag = 0;
+    return SUNLS_SUCCESS;
+  }
+  static int setup(SUNLinearSolver S, SUNMatrix A) {
+    DirectSolver& d = of(S);
+    d.last_flag = d.f.setup(Eigen::Map<const Mat18>(matrix_data(A)));
+    return d.last_flag == 0 ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;
+  }
+  static int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    DirectSolver& d = of(S);
+    d.f.solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
+    d.last_flag = 0;
+    return SUNLS_SUCCESS;
+  }
+  static sunindextype last(SUNLinearSolver S) { return of(S).last_flag; }
+  static int free(SUNLinearSolver S) {
+    if (!S) return SUNLS_SUCCESS;
+    delete static_cast<DirectSolver*>(S->content);
+    S->content = nullptr;
+    SUNLinSolFreeEmpty(S);
+    return SUNLS_SUCCESS;
+  }
+  static SUNLinearSolver make(SUNContext ctx) {
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) return nullptr;
+    S->ops->gettype = type;
+    S->ops->getid = id;
+    S->ops->initialize = initialize;
+    S->ops->setup = setup;
+    S->ops->solve = solve;
+    S->ops->lastflag = last;
+    S->ops->free = free;
+    S->content = new DirectSolver;
+    return S;
+  }
+};
 
 }  // namespace
 
@@ -235,8 +201,9 @@ struct Plant::Sundials {
     N_VConst(0.0, y);
     A = own_solver && st.jacobian == JacobianMethod::kAnalytic ? make_eigen_mat(ctx) : SUNDenseMatrix(kNx, kNx, ctx);
     if (!A) throw std::runtime_error("SUNDenseMatrix failed");
-    LS = st.linear_solver == LinearSolverKind::kSchur  ? make_schur(ctx)
-         : st.linear_solver == LinearSolverKind::kEigenLu ? make_eigen_lu(ctx)
+    // kSchur: the same Newton systems through their block structure (newton_schur.hpp)
+    LS = st.linear_solver == LinearSolverKind::kSchur     ? DirectSolver<NewtonSchur>::make(ctx)
+         : st.linear_solver == LinearSolverKind::kEigenLu ? DirectSolver<EigenLu18>::make(ctx)
                                                            : SUNLinSol_Dense(y, A, ctx);
     if (!LS) throw std::runtime_error("creating the linear solver failed");
     cvode = CVodeCreate(CV_BDF, ctx);

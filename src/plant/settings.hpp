@@ -19,7 +19,7 @@ enum class JacobianMethod {
 enum class LinearSolverKind {
   kSundialsDense,  // SUNLinSol_Dense: SUNDIALS' LU with partial pivoting
   kEigenLu,        // the same LU by Eigen's fixed-size PartialPivLU (rounding-level differences)
-  kSchur,          // the same systems through their block structure: a 9 × 9 LU (plant.cpp)
+  kSchur,          // the same systems through their block structure: a 9 × 9 LU (newton_schur.hpp)
 };
 
 // The arithmetic of CVODE's vectors (vector_ops.hpp). Both give the same bits.
