@@ -3,7 +3,7 @@
 // and the Table C2 end-point objectives, lands its heel at the commanded step length, on
 // time; the gait walks three cycles with every step within 10 % of S (issue 4's test);
 // every run ends with a status and a message. The walk is not robust to its start (README
-// "Walking": 24-27 of 49 starts walk all 10 cycles), which these tests do not hide: they
+// "Walking": 96 of 169 starts walk all 10 cycles), which these tests do not hide: they
 // walk the config's start.
 #include <gtest/gtest.h>
 #include <functional>
@@ -64,8 +64,8 @@ TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
 }
 
 // Issue 4: a three-cycle walk completes without falling, every step within 10 % of the
-// commanded S (measured 0.711-0.777 m over the 8 steps) and the push-offs after the first
-// within 10 % of the commanded V_TO on average (measured 1.23 m/s), with a summary over the
+// commanded S (measured 0.710-0.777 m over the 8 steps) and the push-offs after the first
+// within 10 % of the commanded V_TO on average (measured 1.24 m/s), with a summary over the
 // cycles.
 TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   config::RunConfig c = basic_config();
