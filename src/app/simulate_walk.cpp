@@ -3,6 +3,7 @@
 // as a table (the layout of the paper's Table 2 for the work) or one JSON object.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -65,6 +66,15 @@ std::string to_json(const config::RunConfig& c, const gait::WalkResult& r, const
   j += fmt::format("\"work_positive\": {}, ", json::number(s.work.total_positive_J()));
   j += fmt::format("\"work_negative\": {}, ", json::number(s.work.total_negative_J()));
   j += fmt::format("\"scuffs\": {}, \"brushes\": {}, ", json::integer(r.scuffs), json::integer(r.brushes));
+  j += fmt::format("\"flights\": {}, \"flight_time\": {}, \"longest_flight\": {}, \"flights_detail\": [",
+                   json::integer(s.flights.count()), json::number(s.flights.total_s), json::number(s.flights.longest_s));
+  for (std::size_t i = 0; i < s.flights.phases.size(); ++i) {
+    const auto& f = s.flights.phases[i];
+    j += fmt::format("{}{{\"t_start\": {}, \"duration\": {}, \"takeoff_com_vy\": {}, \"landed\": {}}}", i ? ", " : "",
+                     json::number(f.t_start_s), json::number(f.duration_s), json::number(f.takeoff_com_vy_m_per_s),
+                     f.landed ? "true" : "false");
+  }
+  j += "], ";
   j += fmt::format("\"cpu_seconds\": {}, ", json::number(r.cpu_seconds));
   j += fmt::format("\"real_time_factor\": {}, ", json::number(s.real_time_factor));
   j += "\"steps_detail\": [";
@@ -79,6 +89,17 @@ std::string to_json(const config::RunConfig& c, const gait::WalkResult& r, const
   j += "], ";
   j += fmt::format("\"output\": {}", json::string(output));
   return j + "}\n";
+}
+
+// "flight phases   none" or the count, the longest (when it began and how fast the CoM
+// rose at take-off) and the total: a walk should have none (gait/flight.hpp).
+std::string flight_line(const gait::FlightSummary& f) {
+  if (f.count() == 0) return "  flight phases   none (a foot on the ground throughout)\n";
+  const auto longest = std::max_element(f.phases.begin(), f.phases.end(), [](const auto& a, const auto& b) {
+    return a.duration_s < b.duration_s;
+  });
+  return fmt::format("  flight phases   {}: longest {:.3f} s (from t = {:.3f} s, CoM rising at {:.2f} m/s), {:.3f} s in all\n",
+                     f.count(), longest->duration_s, longest->t_start_s, longest->takeoff_com_vy_m_per_s, f.total_s);
 }
 
 std::string to_table(const config::RunConfig& c, const gait::WalkResult& r, const gait::GaitSummary& s,
@@ -108,6 +129,7 @@ std::string to_table(const config::RunConfig& c, const gait::WalkResult& r, cons
   } else {
     t += fmt::format("  gait summary    none ({})\n", s.message);
   }
+  t += flight_line(s.flights);
   t += fmt::format("  CPU time        {:.2f} s (real-time factor {:.3f})\n", r.cpu_seconds, s.real_time_factor);
   t += fmt::format("  output          {}\n", output);
   return t;

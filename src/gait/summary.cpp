@@ -48,6 +48,7 @@ GaitSummary summarize(const model::Model& m, const WalkResult& r) {
   GaitSummary s;
   s.cpu_seconds = r.cpu_seconds;
   s.real_time_factor = r.cpu_seconds > 0 ? r.t_end_s / r.cpu_seconds : 0.0;
+  s.flights = find_flights(r.trajectory);
   const auto& steps = r.steps;
   // cycles between consecutive right heel contacts (a right step, a left step, a right step)
   std::vector<Cycle> cycles;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "gait/flight.hpp"
 #include "gait/walker.hpp"
 
 namespace biped::gait {
@@ -46,6 +47,7 @@ struct GaitSummary {
   double E_m_active_J_per_kg_m = 0.0;  // active torques only
   WorkTable work;                      // mean per measured cycle
   std::vector<double> convergence;     // per stride: ‖Δx at same-leg heel contact‖ (hip x removed)
+  FlightSummary flights;               // over the whole walk, the start included (flight.hpp)
   double peak_active_torque_max_Nm[3] = {0, 0, 0};  // hip, knee, ankle (both sides)
   double peak_active_torque_min_Nm[3] = {0, 0, 0};
   double cpu_seconds = 0.0;

@@ -46,6 +46,8 @@ const std::array<PointFigure, kNumPointFigures> kFigures = {{
     {"cycles_completed", "1", "gait cycles completed (a count)", true},
     {"cycles_measured", "1", "gait cycles in the means (a count; the first is excluded when 3 or more)", true},
     {"scuffs", "1", "swing-foot touch-downs behind the stance foot (a count)", true},
+    {"flights", "1", "flight phases: intervals with no contact point on the ground, start included (a count; walking has none)", true},
+    {"flight_time", "s", "total duration of those flight phases", true},
     {"t_end", "s", "simulated time reached", true},
     {"cpu_seconds", "s", "CPU time of the run (thread CPU time; not reproducible)", false},
 }};
@@ -275,6 +277,8 @@ PointResult point_result(const gait::WalkResult& r, const gait::GaitSummary& s) 
   }
   set("cycles_completed", r.cycles_completed);
   set("scuffs", r.scuffs);
+  set("flights", s.flights.count());
+  set("flight_time", s.flights.total_s);
   set("t_end", r.t_end_s);
   set("cpu_seconds", r.cpu_seconds);
   return p;

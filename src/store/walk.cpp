@@ -82,10 +82,27 @@ void write_walk(Group& run, const gait::WalkResult& r, const gait::GaitSummary& 
   sum.write_attr_double("push_off_speed", s.push_off_speed_m_per_s);
   sum.write_attr_double("E_m", s.E_m_J_per_kg_m);
   sum.write_attr_double("E_m_active", s.E_m_active_J_per_kg_m);
+  sum.write_attr_int64("flights", s.flights.count());
+  sum.write_attr_double("flight_time", s.flights.total_s);
+  sum.write_attr_double("longest_flight", s.flights.longest_s);
   sum.write_attr_double("cpu_seconds", r.cpu_seconds);
   sum.write_attr_double("real_time_factor", s.real_time_factor);
   sum.write_attr_string("units",
                         "speeds m/s, lengths m, times s, stride_frequency 1/s, E_m J/(kg m), cpu_seconds s");
+
+  // flight phases (gait/flight.hpp): every interval with no contact point on the ground
+  Group fl = run.create_group("flights");
+  std::vector<double> f_start, f_dur, f_vy, f_landed;
+  for (const auto& f : s.flights.phases) {
+    f_start.push_back(f.t_start_s);
+    f_dur.push_back(f.duration_s);
+    f_vy.push_back(f.takeoff_com_vy_m_per_s);
+    f_landed.push_back(f.landed ? 1.0 : 0.0);
+  }
+  fl.write_vector("t_start", f_start).set_units("s");
+  fl.write_vector("duration", f_dur).set_units("s");
+  fl.write_vector("takeoff_com_vy", f_vy).set_units("m/s");
+  fl.write_vector("landed", f_landed).set_units("1 (0: the record ends in the air)");
 
   Group work = run.create_group("work");
   auto table = [&](const char* name, const auto& a) {

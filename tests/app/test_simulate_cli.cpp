@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -70,6 +71,8 @@ Result run_biped(const std::string& args, const std::string& pipe_to = "") {
 
 std::string config(const std::string& name) { return std::string(BIPED_SOURCE_DIR) + "/configs/" + name; }
 
+std::string fmt_count(std::int64_t n) { return std::to_string(n); }
+
 bool have_python() { return fs::exists("/usr/bin/python3"); }
 
 // A temporary output file, removed at the end of the test.
@@ -128,6 +131,55 @@ TEST(SimulateCli, PassiveDropWritesTrajectoryAndCollapses) {
   EXPECT_DOUBLE_EQ(s.read_attr_double("t_end_s"), 1.5);
   EXPECT_GT(s.read_attr_double("cpu_seconds"), 0.0);
   EXPECT_GT(s.read_attr_double("real_time_factor"), 0.0);
+}
+
+// A walk's flight phases (gait/flight.hpp) as the three outputs give them: the text line,
+// the JSON keys, and /runs/0/flights with the summary's attributes, all the same figures.
+// The passive-ankle walk (Sect. 3.2.2) is the one with flights: its push-offs launch the
+// body (README "Reproduction"). Independently of the contact modes the flights are read
+// from, the recorded ground reaction force is zero at every sample inside a flight.
+TEST(SimulateCli, WalkReportsItsFlightPhasesAlike) {
+  TempH5 out;
+  const std::string args = "simulate " + quote(config("passive_ankle.yaml")) + " -o " + quote(out.path);
+  const Result text = run_biped(args);
+  ASSERT_EQ(text.rc, 1) << text.err << text.out;  // it falls (README "Reproduction")
+  EXPECT_NE(text.out.find("  flight phases   "), std::string::npos) << text.out;
+  File f(out.path, FileMode::kReadOnly);
+  const biped::store::Group s = f.open_group("runs/0/summary");
+  const std::int64_t n = s.read_attr_int64("flights");
+  ASSERT_GE(n, 1);
+  const auto start = f.open_group("runs/0/flights").read_array<double>("t_start");
+  const auto duration = f.open_group("runs/0/flights").read_array<double>("duration");
+  ASSERT_EQ(static_cast<std::int64_t>(duration.data.size()), n);
+  ASSERT_EQ(start.data.size(), duration.data.size());
+  double total = 0.0, longest = 0.0;
+  for (double d : duration.data) {
+    EXPECT_GT(d, 0.0);
+    total += d;
+    longest = std::max(longest, d);
+  }
+  EXPECT_NEAR(s.read_attr_double("flight_time"), total, 1e-12);
+  EXPECT_EQ(s.read_attr_double("longest_flight"), longest);
+  EXPECT_NE(text.out.find(fmt_count(n) + ": longest"), std::string::npos) << text.out;
+
+  const biped::plant::Trajectory tr = biped::store::read_trajectory(f.open_group("runs/0"));
+  int inside = 0;
+  for (std::size_t i = 0; i < tr.size(); ++i)
+    for (std::size_t k = 0; k < start.data.size(); ++k)
+      if (tr.time_s[i] > start.data[k] + 1e-9 && tr.time_s[i] < start.data[k] + duration.data[k] - 1e-9) {
+        ++inside;
+        for (double g : tr.grf_N[i]) EXPECT_EQ(g, 0.0) << "t = " << tr.time_s[i];
+      }
+  EXPECT_GT(inside, 100);  // the longest flight alone lasts well over 0.1 s at 1 kHz
+
+  if (have_python()) {
+    TempH5 out2;  // an existing output file is not overwritten
+    const Result p = run_biped("simulate " + quote(config("passive_ankle.yaml")) + " -o " + quote(out2.path) + " --json",
+                               "/usr/bin/python3 -c 'import json,sys; d = json.load(sys.stdin); "
+                               "print(d[\"flights\"], len(d[\"flights_detail\"]), "
+                               "abs(sum(x[\"duration\"] for x in d[\"flights_detail\"]) - d[\"flight_time\"]) < 1e-12)'");
+    EXPECT_EQ(p.out, fmt_count(n) + " " + fmt_count(n) + " True\n") << p.err;
+  }
 }
 
 // Quiet standing with stiff joints: once the landing has rung down, the vertical ground

@@ -91,6 +91,11 @@ TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   EXPECT_GE(g.cycles_measured, 2);
   EXPECT_NEAR(g.step_length_m, 0.75, 0.075);
   EXPECT_GT(g.mean_speed_m_per_s, 0.5);
+  // ... and it is a walk: no flight phase (gait/flight.hpp) that could pass for a swing. The
+  // only one measured is a 27 ms hop at the end of the first double support (t = 0.683 s);
+  // the passive-ankle walk's push-off launches a 0.19 s flight (README "Reproduction").
+  for (const gait::FlightPhase& f : g.flights.phases)
+    EXPECT_LT(f.duration_s, 0.05) << "flight from t = " << f.t_start_s << " s";
 }
 
 // controller.relax_stance_ankle_at_toe_off: the first toe-off's stance ankle does not carry

@@ -81,6 +81,8 @@ class Statuses(unittest.TestCase):
         self.assertEqual(rows["E_m"][3], "—")  # no cycle measured: not the 0 the summary holds
         self.assertEqual(rows["E_m"][4], "—")
         for r in rows.values():
+            if r[1] == "walking (no flight phase)":
+                continue
             self.assertEqual(r[5], "not reached: fell at t = 1.71 s after 2 steps (trunk backward past 60 deg)")
 
     def test_fell_after_a_measured_cycle_reports_it_as_such(self):
@@ -88,6 +90,25 @@ class Statuses(unittest.TestCase):
                      E_m=8.7, steps_detail=[step("left", 0.0, 0.48, 0.77, 1.30)])
         self.assertEqual(self.rows(run)["E_m"][3], "8.70 J/(kg m) (1 cycle before the fall)")
         self.assertIn("(no heel contact reachable)", self.rows(run)["E_m"][5])
+
+    def test_flight_phases(self):
+        row = "walking (no flight phase)"
+        self.assertEqual(self.rows(walked())[row][5], "not measured")  # a JSON without flights
+        self.assertEqual(self.rows(walked(flights_detail=[]))[row][3:], ("yes: a foot on the ground throughout", "", "reproduced"))
+        hop = {"t_start": 0.683, "duration": 0.027, "takeoff_com_vy": 0.40, "landed": True}
+        # steady_steps: double support 0.42-0.59 s, then a swing to 1.01 s
+        launch = {"t_start": 0.50, "duration": 0.189, "takeoff_com_vy": 0.91, "landed": True}
+        r = self.rows(walked(flights_detail=[hop]))[row]
+        self.assertEqual(r[3], "yes: 1 flight, longest 0.027 s from t = 0.68 s (CoM rising at 0.40 m/s)")
+        self.assertEqual(r[5], "reproduced")  # a hop shorter than FLIGHT_NEGLIGIBLE_S
+        fell = walked(status="fell", message="no heel contact reachable from the swing start at t = 1.75 s",
+                      t_end=1.75, flights_detail=[hop, launch])
+        r = self.rows(fell)[row]
+        self.assertEqual(r[3], "no: 2 flights, longest 0.189 s from t = 0.50 s (CoM rising at 0.91 m/s)")
+        self.assertEqual(r[5], "differs: a 0.19 s flight (the push-off launched the body)")
+        fell["flights_detail"] = [dict(launch, t_start=0.70)]
+        self.assertEqual(self.rows(fell)[row][5], "differs: a 0.19 s flight (the stance foot left the ground in a swing)")
+        self.assertEqual(self.rows(walked(status="fell", flights_detail=[hop]))[row][5], "reproduced (before the fall)")
 
     def test_falls_backwards(self):
         exp = next(e for e in R.EXPERIMENTS if e["name"] == "uphill_r02_upright")
