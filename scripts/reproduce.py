@@ -111,6 +111,15 @@ EXPERIMENTS = [
                     Q("walking speed", "mean_speed", 1.23, "m/s")]},
 ]
 
+# Every experiment is walking: a foot on the ground at every instant (Sect. 2.1 has double
+# support and single support, no flight). biped reports each flight phase (gait/flight.hpp);
+# one shorter than FLIGHT_NEGLIGIBLE_S (a few milliseconds' hop while the back toe lifts off)
+# is not counted against the walk, a longer one (a push-off that launched the body: the
+# "swing" after it is ballistic, 0.1-0.2 s) is.
+FLIGHT_NEGLIGIBLE_S = 0.05
+for _e in EXPERIMENTS:
+    _e["quantities"].append(Q("walking (no flight phase)", "no_flight", "yes"))
+
 # Sect. 3.2.1: peak active torques of the basic gait without the 60 N m limit, N m, in the
 # paper's sign convention (Figs. 9-11: hip flexion negative, knee flexion and ankle plantar
 # flexion positive). biped's torques act in the direction of increasing joint angle (hip
@@ -187,8 +196,42 @@ def steadiness(run):
     return dT <= STEADY_T_S and dS <= STEADY_S_M, f"T {min(T):.2f}-{max(T):.2f} s, S {min(S):.2f}-{max(S):.2f} m per step"
 
 
+def long_flights(run):
+    """The run's flight phases of FLIGHT_NEGLIGIBLE_S or more (None: the JSON has none)."""
+    fl = run.get("flights_detail")
+    return None if fl is None else [f for f in fl if f["duration"] >= FLIGHT_NEGLIGIBLE_S]
+
+
+def flight_phase(run, t):
+    """'double support' when t lies in one (a heel contact to the next toe-off, which the
+    walker times at its samples, up to one sample late), 'swing' when in a swing, else ''."""
+    st = run.get("steps_detail", [])
+    for a, b in zip(st, st[1:]):
+        if number(a.get("t_heel_contact")) and a["t_heel_contact"] <= t <= b["t_toe_off"]:
+            return "double support"
+    for a in st:
+        hc = a.get("t_heel_contact")
+        if a["t_toe_off"] <= t and (not number(hc) or hc <= 0 or t <= hc):
+            return "swing"
+    return ""
+
+
+def flight_text(run):
+    fl = run.get("flights_detail")
+    if fl is None:
+        return "—"
+    if not fl:
+        return "yes: a foot on the ground throughout"
+    f = max(fl, key=lambda x: x["duration"])
+    n = len(fl)
+    return (f"{'no' if long_flights(run) else 'yes'}: {n} flight{'s' if n != 1 else ''}, longest "
+            f"{f['duration']:.3f} s from t = {f['t_start']:.2f} s (CoM rising at {f['takeoff_com_vy']:.2f} m/s)")
+
+
 def value_of(key, run):
     """The biped's value of one quantity; (value, text) with text for qualitative ones."""
+    if key == "no_flight":
+        return None, flight_text(run)
     if key == "cyclic":
         if run["status"] != "walked":
             return None, "no"
@@ -240,6 +283,8 @@ def value_of(key, run):
 
 
 def qualitative_ok(key, run):
+    if key == "no_flight":
+        return long_flights(run) == []
     if key == "cyclic":
         return run["status"] == "walked" and steadiness(run)[0]
     if key == "symmetric_T":
@@ -283,6 +328,17 @@ def status_of(q, value, text, run):
             ok = qualitative_ok(q["key"], run)
             return "", (f"reproduced ({run['status']} at t = {run['t_end']:.2f} s)" if ok else
                         f"differs: fell, but not backwards ({reason(run.get('message', ''))})")
+        if q["key"] == "no_flight":
+            longf = long_flights(run)
+            if longf is None:
+                return "", "not measured"
+            if not longf:
+                return "", "reproduced" if walked else "reproduced (before the fall)"
+            f = max(longf, key=lambda x: x["duration"])
+            where = flight_phase(run, f["t_start"])
+            why = {"double support": " (the push-off launched the body)",
+                   "swing": " (the stance foot left the ground in a swing)"}.get(where, "")
+            return "", f"differs: a {f['duration']:.2f} s flight{why}"
         if not walked and q["key"] != "cyclic":
             return "", fell_text(run)
         return "", ("reproduced" if qualitative_ok(q["key"], run) else
