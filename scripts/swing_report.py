@@ -11,9 +11,12 @@ assumption and what it costs in time.
 Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json] [--push-off]
 
 --push-off: per push-off phase (double support, heel contact to the back toe's lift-off)
-instead: its duration, the CoM's horizontal speed at its start and end (V_TO), and the active
-moments of the back and front legs' hips, knees and ankles (mean, and with --json min and
-max): where a push-off gains or loses its speed, and which joints a torque limit holds.
+instead: its duration, the CoM's horizontal speed at its start and end (V_TO) and its vertical
+velocity there (vy; > 0 rising), the vertical impulse of the front and back feet's ground
+reaction over it (Iy f, Iy b, N s: with the body weight's m g T_DS they give m Δvy), the front
+knee's mean flexion (deg), and the active moments of the back and front legs' hips, knees and
+ankles (mean, and with --json min and max): where a push-off gains or loses its speed, which
+joints a torque limit holds, and whether it launches the body upward.
 
 --skip N: leave out the first N swings (or push-offs) from the mean row (default 2: the
 start's transient); when there are no more than N, the mean row is over all of them.
@@ -73,6 +76,9 @@ def push_offs(run, np):
     t = run["time"][:]
     u = run["u"][:]
     vx = run["com_velocity"][:, 0]
+    vy = run["com_velocity"][:, 1]
+    grf = run["grf"][:] if "grf" in run else None
+    angle = run["joint_angle"][:] if "joint_angle" in run else None
     steps = run["steps"]
     out = []
     for i in range(len(steps["t_heel_contact"])):
@@ -85,7 +91,17 @@ def push_offs(run, np):
             continue
         front = int(steps["swing_side"][i])  # the leg that just landed
         row = {"step": i + 1, "front_side": "left" if front else "right", "duration_s": t1 - t0,
-               "com_vx_start_m_per_s": float(vx[m][0]), "com_vx_end_m_per_s": float(vx[m][-1])}
+               "com_vx_start_m_per_s": float(vx[m][0]), "com_vx_end_m_per_s": float(vx[m][-1]),
+               "com_vy_start_m_per_s": float(vy[m][0]), "com_vy_end_m_per_s": float(vy[m][-1])}
+        if grf is not None:
+            # vertical impulse of each foot's ground reaction (heel + ball) over the double
+            # support, trapezoid rule on the recorded samples
+            tm = t[m]
+            for role, side in (("back", 1 - front), ("front", front)):
+                fy = grf[m, 2 * side, 1] + grf[m, 2 * side + 1, 1]
+                row["%s_vertical_impulse_Ns" % role] = float(np.sum(0.5 * (fy[1:] + fy[:-1]) * np.diff(tm)))
+        if angle is not None:
+            row["front_knee_flexion_mean_deg"] = float(-np.degrees(angle[m, 3 * front + 1]).mean())
         for role, side in (("back", 1 - front), ("front", front)):
             for j, name in enumerate(JOINTS):
                 col = u[m, 3 * side + j]
@@ -97,7 +113,9 @@ def push_offs(run, np):
 
 
 PUSH_OFF_COLUMNS = [("duration_s", "DS (s)", "%.3f"), ("com_vx_start_m_per_s", "vx HC", "%.2f"),
-                    ("com_vx_end_m_per_s", "vx TO", "%.2f")] + [
+                    ("com_vx_end_m_per_s", "vx TO", "%.2f"), ("com_vy_start_m_per_s", "vy HC", "%.2f"),
+                    ("com_vy_end_m_per_s", "vy TO", "%.2f"), ("front_vertical_impulse_Ns", "Iy f", "%.1f"),
+                    ("back_vertical_impulse_Ns", "Iy b", "%.1f"), ("front_knee_flexion_mean_deg", "f knee°", "%.1f")] + [
     ("%s_%s_mean_Nm" % (role, name), "%s %s" % (role[0], name), "%.1f")
     for role in ("back", "front") for name in JOINTS]
 

@@ -50,7 +50,12 @@ with tempfile.TemporaryDirectory() as tmp:
         r["u"] = u
         r["passive_moment"] = passive
         r["joint_angle"] = angle
-        r["com_velocity"] = np.stack([vx, np.zeros(n)], axis=1)
+        r["com_velocity"] = np.stack([vx, 0.3 - 0.5 * t], axis=1)
+        # ground reaction: the left heel (point 2) carries 500 N, the right ball (point 1) 300 N
+        grf = np.zeros((n, 4, 2))
+        grf[:, 2, 1] = 500.0
+        grf[:, 1, 1] = 300.0
+        r["grf"] = grf
         s = r.create_group("steps")
         s["t_toe_off"] = [0.2, 1.0]
         s["t_heel_contact"] = [0.7, 1.4]
@@ -87,6 +92,13 @@ with tempfile.TemporaryDirectory() as tmp:
     assert p1["back_hip_mean_Nm"] == 0.0 and p1["back_ankle_min_Nm"] == p1["back_ankle_max_Nm"] == -40.0
     assert abs(p1["com_vx_start_m_per_s"] - 1.07) < 1e-9 and abs(p1["com_vx_end_m_per_s"] - 1.085) < 1e-9
     assert d["mean"]["push_offs"] == 2 and abs(d["mean"]["duration_s"] - 0.175) < 1e-12
+    assert abs(p1["com_vy_start_m_per_s"] + 0.05) < 1e-9 and abs(p1["com_vy_end_m_per_s"] + 0.125) < 1e-9, p1
+    # impulses over [HC, TO], to within one 1 ms sample at either end: front (left) 500 N x
+    # 0.15 s, back (right) 300 N x 0.15 s; after step 2 the roles swap over 0.2 s
+    assert abs(p1["front_vertical_impulse_Ns"] - 75.0) < 1.0 and abs(p1["back_vertical_impulse_Ns"] - 45.0) < 0.6, p1
+    assert abs(p2["front_vertical_impulse_Ns"] - 60.0) < 0.6 and abs(p2["back_vertical_impulse_Ns"] - 100.0) < 1.0, p2
+    # the front knee (left after step 1: column 4, angle 0) is not flexed
+    assert p1["front_knee_flexion_mean_deg"] == 0.0
 
     # A real walk: one row per landed step, T as the step records give it.
     out = os.path.join(tmp, "walk.h5")
