@@ -48,6 +48,7 @@ const std::array<PointFigure, kNumPointFigures> kFigures = {{
     {"scuffs", "1", "swing-foot touch-downs behind the stance foot (a count)", true},
     {"flights", "1", "flight phases: intervals with no contact point on the ground, start included (a count; walking has none)", true},
     {"flight_time", "s", "total duration of those flight phases", true},
+    {"longest_flight", "s", "the longest of them (a push-off that launches the body: 0.1-0.2 s)", true},
     {"t_end", "s", "simulated time reached", true},
     {"cpu_seconds", "s", "CPU time of the run (thread CPU time; not reproducible)", false},
 }};
@@ -279,6 +280,7 @@ PointResult point_result(const gait::WalkResult& r, const gait::GaitSummary& s) 
   set("scuffs", r.scuffs);
   set("flights", s.flights.count());
   set("flight_time", s.flights.total_s);
+  set("longest_flight", s.flights.longest_s);
   set("t_end", r.t_end_s);
   set("cpu_seconds", r.cpu_seconds);
   return p;

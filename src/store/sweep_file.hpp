@@ -95,7 +95,7 @@ struct PointFigure {
   const char* description;
   bool reproducible;  // a pure function of the config (false: cpu_seconds)
 };
-inline constexpr std::size_t kNumPointFigures = 26;
+inline constexpr std::size_t kNumPointFigures = 27;
 const std::array<PointFigure, kNumPointFigures>& point_figures();
 // Index of a figure by name, or -1.
 int point_figure_index(const std::string& name);
