@@ -151,6 +151,11 @@ TEST_F(SweepRun, FourPointsIntoHdf5AndBack) {
     if (pt.status != PointStatus::kWalked) EXPECT_FALSE(pt.message.empty()) << p;
     EXPECT_GT(pt.figure("cpu_seconds"), 0.0) << p;
     EXPECT_GT(pt.figure("t_end"), 0.0) << p;
+    // flight phases (gait/flight.hpp): a count, and the longest within the total
+    const double flights = pt.figure("flights");
+    EXPECT_TRUE(flights >= 0.0 && flights == std::floor(flights)) << p << ": " << flights;
+    EXPECT_LE(pt.figure("longest_flight"), pt.figure("flight_time")) << p;
+    EXPECT_EQ(flights == 0.0, pt.figure("flight_time") == 0.0) << p;
     if (pt.status == PointStatus::kWalked) {
       EXPECT_TRUE(std::isfinite(pt.figure("E_m"))) << p;
       EXPECT_TRUE(std::isfinite(pt.figure("mean_speed"))) << p;
