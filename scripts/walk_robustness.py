@@ -14,7 +14,8 @@ paper reports convergence "within one step" from its initial conditions (Sect. 3
 Prints one line per start and a summary (mean, min, max good steps, how many starts reached
 six, and how many walked all their cycles), and the means of the gait's figures (speed, S, T,
 double support, V_TO, E_m) with their standard errors over the walks that walked all their
-cycles: the way to compare two settings of a chaotic walk. --json prints the same as one JSON
+cycles: the way to compare two settings of a chaotic walk; and how many of those walks had a
+flight phase of 0.05 s or more (per start: `flights`, `longest_flight`). --json prints the same as one JSON
 object; --compare A.json B.json prints B's means against A's, in % of A's, with the standard
 error of the difference.
 
@@ -41,6 +42,7 @@ def good_steps(steps, commanded):
 
 
 # The gait figures of each walk (biped simulate --json) that the summary averages.
+FLIGHT_S = 0.05  # s: a flight phase this long is not a hop at a toe-off (scripts/reproduce.py)
 DESCRIPTORS = ("mean_speed", "step_length", "step_time", "double_support_time", "push_off_speed", "E_m")
 
 
@@ -144,6 +146,7 @@ def main():
             "steps": d["steps"], "good_steps": good_steps(d["steps_detail"], a.step_length),
             "push_off_speeds": [round(s["push_off_speed"], 3) for s in d["steps_detail"]],
             "step_lengths": [round(s["step_length"], 3) for s in d["steps_detail"]],
+            "flights": d.get("flights"), "longest_flight": d.get("longest_flight"),
             **{k: d.get(k) for k in DESCRIPTORS},
         })
     goods = [r["good_steps"] for r in rows]
@@ -152,7 +155,11 @@ def main():
         "mean_good_steps": sum(goods) / len(goods), "min_good_steps": min(goods), "max_good_steps": max(goods),
         "starts_with_6_good_steps": sum(g >= 6 for g in goods),
         "starts_walked": sum(r["status"] == "walked" for r in rows),
-        "walked_means": ensemble_means([r for r in rows if r["status"] == "walked"]), "runs": rows,
+        "walked_means": ensemble_means([r for r in rows if r["status"] == "walked"]),
+        # walks that walked all their cycles but had a flight phase of FLIGHT_S or more
+        # (gait/flight.hpp: a push-off that launched the body; shorter hops are not counted)
+        "walked_with_flight": sum(r["status"] == "walked" and (r["longest_flight"] or 0.0) >= FLIGHT_S for r in rows),
+        "runs": rows,
     }
     if a.json:
         print(json.dumps(summary, indent=1))
@@ -162,7 +169,8 @@ def main():
               f"{r['steps']:2d} steps, {r['status']} at {r['t_end']:.2f} s; S {r['step_lengths']}")
     print(f"{a.label or a.config}: good steps mean {summary['mean_good_steps']:.2f}, min {min(goods)}, "
           f"max {max(goods)}; {summary['starts_with_6_good_steps']}/{len(rows)} starts with >= 6, "
-          f"{summary['starts_walked']} walked all cycles")
+          f"{summary['starts_walked']} walked all cycles ({summary['walked_with_flight']} of them with a flight "
+          f"of {FLIGHT_S} s or more)")
     wm = summary["walked_means"]
     if wm["walks"]:
         print("  means over the walks that walked (± standard error): " + ", ".join(

@@ -61,6 +61,9 @@ assert 0 <= run["good_steps"] <= run["steps"]
 assert run["good_steps"] >= 1, run  # the first step of the basic gait lands within 10 % (GaitWalk tests)
 assert run["status"] in ("walked", "fell") and all(k in run for k in walk_robustness.DESCRIPTORS), run
 assert d["walked_means"]["walks"] == (run["status"] == "walked")
+# flight phases as the walk's JSON gives them; the one-cycle basic gait's only one is a short hop
+assert run["flights"] >= 0 and 0.0 <= run["longest_flight"] < walk_robustness.FLIGHT_S, run
+assert d["walked_with_flight"] == 0, d["walked_with_flight"]
 if run["status"] == "walked":
     assert d["walked_means"]["E_m"]["mean"] == run["E_m"] and d["walked_means"]["E_m"]["sem"] == 0.0
 r = subprocess.run([sys.executable, script, cfg, "--speeds", "x"], capture_output=True, text=True)
