@@ -8,6 +8,12 @@ A stance-ankle plantar-flexion moment M slows that pendulum by about M / (m l) (
 mass, l the ankle-CoM distance), so this table shows how far the walk departs from App. B's
 assumption and what it costs in time.
 
+Per swing also the stance knee's flexion at toe-off (deg) and its fastest extension during the
+swing (deg/s): Table C2 drives that knee to 0 continuously from the first swing sample, and a
+knee that starts far from straight is snapped onto its extension stop, which can throw the
+body off the ground; with --json, `flight_s`, the longest flight phase (gait/flight.hpp) that
+begins in the swing (0: none), when the file has /runs/0/flights.
+
 Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json] [--push-off]
 
 --push-off: per push-off phase (double support, heel contact to the back toe's lift-off)
@@ -37,6 +43,9 @@ def swings(run, np):
     vx = run["com_velocity"][:, 0]
     rate = np.gradient(angle, t, axis=0)
     steps = run["steps"]
+    flights = None
+    if "flights" in run:
+        flights = list(zip(run["flights/t_start"][:], run["flights/duration"][:]))
     out = []
     for i in range(len(steps["t_toe_off"])):
         t0 = float(steps["t_toe_off"][i])
@@ -64,7 +73,14 @@ def swings(run, np):
             "stance_ankle_passive_mean_Nm": float(passive[m, ankle].mean()),
             "stance_ankle_active_work_J": work(u),
             "stance_ankle_total_work_J": work(u + passive),
+            # the stance knee: its flexion at toe-off and its fastest extension in the swing
+            # (biped's knee angle is < 0 in flexion, so extension is a positive rate)
+            "stance_knee_flexion_toe_off_deg": float(-np.degrees(angle[m, ankle - 1][0])),
+            "stance_knee_peak_extension_rate_deg_per_s": float(np.degrees(rate[m, ankle - 1].max())),
         })
+        if flights is not None:
+            # the longest flight phase that begins in this swing (0: none)
+            out[-1]["flight_s"] = max([float(d) for a, d in flights if t0 <= a < t1] or [0.0])
     return out
 
 
@@ -125,7 +141,9 @@ COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("T_planned_s", "App. B T", "%.3f"),
            ("stance_ankle_active_mean_Nm", "ankle u", "%.1f"),
            ("stance_ankle_passive_mean_Nm", "passive", "%.1f"),
            ("stance_ankle_active_work_J", "W_u (J)", "%.1f"),
-           ("stance_ankle_total_work_J", "W (J)", "%.1f")]
+           ("stance_ankle_total_work_J", "W (J)", "%.1f"),
+           ("stance_knee_flexion_toe_off_deg", "knee TO", "%.1f"),
+           ("stance_knee_peak_extension_rate_deg_per_s", "knee°/s", "%.0f")]
 
 
 def mean_row(rows, skip, columns=None, count="swings"):

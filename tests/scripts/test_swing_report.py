@@ -3,6 +3,7 @@
 then a real one-cycle walk of the basic gait (its rows against the file's own step records);
 the same for --push-off."""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -41,6 +42,7 @@ with tempfile.TemporaryDirectory() as tmp:
     passive[:, 2] = -6.0
     angle[:, 2] = 0.5 * t
     u[:, 5] = -10.0
+    angle[:, 1] = -0.3 + 0.2 * t  # swing 1's stance (right) knee extends at 0.2 rad/s from 0.26 rad flexed
     angle[:, 5] = -0.2 * t
     vx = 1.0 + 0.1 * t
     path = os.path.join(tmp, "synthetic.h5")
@@ -56,6 +58,9 @@ with tempfile.TemporaryDirectory() as tmp:
         grf[:, 2, 1] = 500.0
         grf[:, 1, 1] = 300.0
         r["grf"] = grf
+        fl = r.create_group("flights")  # one flight in each swing, one after them
+        fl["t_start"] = [0.3, 1.1, 1.5]
+        fl["duration"] = [0.05, 0.02, 0.1]
         s = r.create_group("steps")
         s["t_toe_off"] = [0.2, 1.0]
         s["t_heel_contact"] = [0.7, 1.4]
@@ -78,6 +83,10 @@ with tempfile.TemporaryDirectory() as tmp:
     assert abs(a["stance_ankle_total_work_J"] - (-46.0 * 0.5 * 0.499)) < 1e-9, a
     assert abs(b["stance_ankle_active_work_J"] - (-10.0 * -0.2 * 0.399)) < 1e-9, b
     assert abs(a["com_vx_toe_off_m_per_s"] - 1.02) < 1e-12 and abs(a["com_vx_end_m_per_s"] - 1.0699) < 1e-9
+    assert abs(a["stance_knee_flexion_toe_off_deg"] - math.degrees(0.26)) < 1e-9, a
+    assert abs(a["stance_knee_peak_extension_rate_deg_per_s"] - math.degrees(0.2)) < 1e-6, a
+    assert b["stance_knee_peak_extension_rate_deg_per_s"] == 0.0, b  # the left knee does not move
+    assert (a["flight_s"], b["flight_s"]) == (0.05, 0.02), (a, b)
     assert abs(d["mean"]["T_actual_s"] - 0.45) < 1e-12 and d["mean"]["swings"] == 2
     assert abs(report(path)["mean"]["T_actual_s"] - 0.45) < 1e-12  # skip 2 of 2: all kept
 
