@@ -91,6 +91,26 @@ def print_compare(path_a, path_b):
         print(f"  {k:22s} {ma:10.4f} {mb:10.4f} {d:+8.2f}% {se:6.2f}%")
 
 
+def first_long_flight(d):
+    """(t_start, 'double support' | 'swing' | '') of the walk's first flight phase of FLIGHT_S
+    or more, from its JSON (flights_detail against steps_detail); (None, '') if none. A flight
+    that begins between a heel contact and the next toe-off (the walker times toe-offs at its
+    samples: up to one sample late) begins in double support, a push-off that launched the
+    body; one after a toe-off, before that step's heel contact, in a swing."""
+    long = [f for f in d.get("flights_detail", []) if f["duration"] >= FLIGHT_S]
+    if not long:
+        return None, ""
+    t = long[0]["t_start"]
+    st = d.get("steps_detail", [])
+    for a, b in zip(st, st[1:]):
+        if 0.0 < a["t_heel_contact"] <= t <= b["t_toe_off"]:
+            return t, "double support"
+    for a in st:
+        if a["t_toe_off"] <= t and (a["t_heel_contact"] <= 0.0 or t <= a["t_heel_contact"]):
+            return t, "swing"
+    return t, ""
+
+
 def walk(biped, config, sets, speed, angle, workdir):
     out = os.path.join(workdir, f"walk_{speed}_{angle}.h5")
     cmd = [biped, "simulate", config, "--json", "-o", out]
@@ -147,6 +167,7 @@ def main():
             "push_off_speeds": [round(s["push_off_speed"], 3) for s in d["steps_detail"]],
             "step_lengths": [round(s["step_length"], 3) for s in d["steps_detail"]],
             "flights": d.get("flights"), "longest_flight": d.get("longest_flight"),
+            "first_long_flight": first_long_flight(d)[0], "first_long_flight_in": first_long_flight(d)[1],
             **{k: d.get(k) for k in DESCRIPTORS},
         })
     goods = [r["good_steps"] for r in rows]
@@ -159,6 +180,14 @@ def main():
         # walks that walked all their cycles but had a flight phase of FLIGHT_S or more
         # (gait/flight.hpp: a push-off that launched the body; shorter hops are not counted)
         "walked_with_flight": sum(r["status"] == "walked" and (r["longest_flight"] or 0.0) >= FLIGHT_S for r in rows),
+        # falls after such a flight, and how soon: a launch followed by a landing App. B cannot
+        # recover from
+        "fell_after_flight": sum(r["status"] != "walked" and r["first_long_flight"] is not None for r in rows),
+        "fell_within_half_a_second_of_flight": sum(
+            r["status"] != "walked" and r["first_long_flight"] is not None and r["t_end"] - r["first_long_flight"] <= 0.5
+            for r in rows),
+        "fell_after_flight_in": {where: sum(r["status"] != "walked" and r["first_long_flight_in"] == where for r in rows)
+                                 for where in ("double support", "swing")},
         "runs": rows,
     }
     if a.json:
@@ -171,6 +200,12 @@ def main():
           f"max {max(goods)}; {summary['starts_with_6_good_steps']}/{len(rows)} starts with >= 6, "
           f"{summary['starts_walked']} walked all cycles ({summary['walked_with_flight']} of them with a flight "
           f"of {FLIGHT_S} s or more)")
+    falls = len(rows) - summary["starts_walked"]
+    if falls:
+        fi = summary["fell_after_flight_in"]
+        print(f"  {summary['fell_after_flight']} of the {falls} falls came after a flight of {FLIGHT_S} s or more "
+              f"({summary['fell_within_half_a_second_of_flight']} within 0.5 s of it; it began in double support "
+              f"{fi['double support']} times, in a swing {fi['swing']} times)")
     wm = summary["walked_means"]
     if wm["walks"]:
         print("  means over the walks that walked (± standard error): " + ", ".join(
