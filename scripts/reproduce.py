@@ -117,6 +117,7 @@ EXPERIMENTS = [
 # is not counted against the walk, a longer one (a push-off that launched the body: the
 # "swing" after it is ballistic, 0.1-0.2 s) is.
 FLIGHT_NEGLIGIBLE_S = 0.05
+TOE_OFF_WINDOW_S = 0.02  # s: a flight that begins this soon after a toe-off is the push-off's
 for _e in EXPERIMENTS:
     _e["quantities"].append(Q("walking (no flight phase)", "no_flight", "yes"))
 
@@ -203,11 +204,12 @@ def long_flights(run):
 
 
 def flight_phase(run, t):
-    """'double support' when t lies in one (a heel contact to the next toe-off, which the
-    walker times at its samples, up to one sample late), 'swing' when in a swing, else ''."""
+    """'double support' when t lies in one or within TOE_OFF_WINDOW_S after its toe-off (which
+    the walker times at its samples, up to one sample time after the lift-off: the CoM is
+    already rising from the push-off), 'swing' when later in a swing, else ''."""
     st = run.get("steps_detail", [])
     for a, b in zip(st, st[1:]):
-        if number(a.get("t_heel_contact")) and a["t_heel_contact"] <= t <= b["t_toe_off"]:
+        if number(a.get("t_heel_contact")) and a["t_heel_contact"] <= t <= b["t_toe_off"] + TOE_OFF_WINDOW_S:
             return "double support"
     for a in st:
         hc = a.get("t_heel_contact")

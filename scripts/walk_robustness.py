@@ -43,6 +43,7 @@ def good_steps(steps, commanded):
 
 # The gait figures of each walk (biped simulate --json) that the summary averages.
 FLIGHT_S = 0.05  # s: a flight phase this long is not a hop at a toe-off (scripts/reproduce.py)
+TOE_OFF_WINDOW_S = 0.02  # s: a flight that begins this soon after a toe-off is the push-off's
 DESCRIPTORS = ("mean_speed", "step_length", "step_time", "double_support_time", "push_off_speed", "E_m")
 
 
@@ -94,16 +95,17 @@ def print_compare(path_a, path_b):
 def first_long_flight(d):
     """(t_start, 'double support' | 'swing' | '') of the walk's first flight phase of FLIGHT_S
     or more, from its JSON (flights_detail against steps_detail); (None, '') if none. A flight
-    that begins between a heel contact and the next toe-off (the walker times toe-offs at its
-    samples: up to one sample late) begins in double support, a push-off that launched the
-    body; one after a toe-off, before that step's heel contact, in a swing."""
+    that begins between a heel contact and TOE_OFF_WINDOW_S after the next toe-off belongs to
+    the double support: the push-off launched the body (the CoM is already rising, and the
+    walker times a toe-off at its sample, up to one sample time after the lift-off); one later
+    in a swing, before that step's heel contact, began in the swing."""
     long = [f for f in d.get("flights_detail", []) if f["duration"] >= FLIGHT_S]
     if not long:
         return None, ""
     t = long[0]["t_start"]
     st = d.get("steps_detail", [])
     for a, b in zip(st, st[1:]):
-        if 0.0 < a["t_heel_contact"] <= t <= b["t_toe_off"]:
+        if 0.0 < a["t_heel_contact"] <= t <= b["t_toe_off"] + TOE_OFF_WINDOW_S:
             return t, "double support"
     for a in st:
         if a["t_toe_off"] <= t and (a["t_heel_contact"] <= 0.0 or t <= a["t_heel_contact"]):

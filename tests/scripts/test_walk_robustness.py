@@ -68,7 +68,8 @@ assert run["first_long_flight"] is None and run["first_long_flight_in"] == "", r
 # where a walk's first long flight begins (steps: swing 0-0.5 s, double support 0.5-0.7 s, swing 0.7-1.2 s)
 steps = [{"t_toe_off": 0.0, "t_heel_contact": 0.5}, {"t_toe_off": 0.7, "t_heel_contact": 1.2}]
 hop = {"t_start": 0.3, "duration": 0.02}
-for t, where in ((0.6, "double support"), (0.7, "double support"), (0.9, "swing"), (0.2, "swing")):
+for t, where in ((0.6, "double support"), (0.7, "double support"), (0.715, "double support"), (0.9, "swing"),
+                 (0.2, "swing")):
     got = walk_robustness.first_long_flight({"steps_detail": steps, "flights_detail": [hop, {"t_start": t, "duration": 0.1}]})
     assert got == (t, where), (t, got)
 assert walk_robustness.first_long_flight({"steps_detail": steps, "flights_detail": [hop]}) == (None, "")
