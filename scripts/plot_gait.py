@@ -262,6 +262,9 @@ class Run:
         if "events" in r and "time" in r["events"]:
             e = r["events"]
             self.events = {k: np.asarray(e[k][()]) for k in ("time", "point", "from", "to") if k in e}
+        self.flights = None  # walking runs: the flight phases (gait/flight.hpp), start and duration
+        if "flights" in r and "t_start" in r["flights"]:
+            self.flights = [(float(a), float(d)) for a, d in zip(r["flights"]["t_start"][()], r["flights"]["duration"][()])]
         self.samples = None
         if "samples" in r and "time" in r["samples"]:
             s = r["samples"]
@@ -773,8 +776,10 @@ def fig_diagnostic(run, path):
                   fontsize=8, loc="upper right", ncol=4)
         for tt, p in run.touchdowns_in_swing():
             ax.plot(tt, 3 - p, "x", color="#c00000", ms=8, mew=2)
-        ax.set_title("contact mode of each point (white: air; red ✕: the swing foot touches down early)",
-                     fontsize=9, loc="left")
+        for t0, d in run.flights or []:
+            ax.axvspan(t0, t0 + d, color="#c00000", alpha=0.18, lw=0)
+        ax.set_title("contact mode of each point (white: air; red ✕: the swing foot touches down early; "
+                     "red band: a flight phase, no point on the ground)", fontsize=9, loc="left")
     else:
         ax.text(0.5, 0.5, "no contact modes in this file", ha="center", va="center", transform=ax.transAxes)
 
