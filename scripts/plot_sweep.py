@@ -88,6 +88,12 @@ def read(path):
                 "fit": (bool(g.attrs["fit_valid"]), float(g.attrs["fit_a"]), float(g.attrs["fit_b"]),
                         float(g.attrs["fit_r2"])),
             }
+        # walked points that biped analyze --max-flight left out (a flight phase that long or
+        # longer): drawn apart, not as walked
+        d["flew"] = np.zeros(n, dtype=bool)
+        d["max_flight"] = float(f["analysis"].attrs.get("max_flight", np.inf)) if "analysis" in f else np.inf
+        if np.isfinite(d["max_flight"]) and "longest_flight" in pts:
+            d["flew"] = (d["status"] == 0) & (pts["longest_flight"][:] >= d["max_flight"])
         d["title"] = str(f.attrs.get("description", "")) or os.path.basename(path)
     return d
 
@@ -100,7 +106,7 @@ def optima(d):
         return rows, "from /analysis (S* refined by a parabola where possible)"
     rows = []
     for v in np.unique(d["V_TO"]):
-        m = (d["V_TO"] == v) & (d["status"] == 0) & np.isfinite(d["E_m"])
+        m = (d["V_TO"] == v) & (d["status"] == 0) & ~d["flew"] & np.isfinite(d["E_m"])
         if m.sum() < 2:
             continue
         i = np.flatnonzero(m)[np.argmin(d["E_m"][m])]
@@ -122,7 +128,7 @@ def lines_by_speed(d):
 
 def fig15(d, out):
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.5))
-    walked = d["status"] == 0
+    walked = (d["status"] == 0) & ~d["flew"]
     for v, c in lines_by_speed(d):
         m = walked & ((d["V_TO"] == v) | (np.isnan(v) & np.isnan(d["V_TO"]))) & np.isfinite(d["freq"])
         if m.any():
@@ -136,9 +142,13 @@ def fig15(d, out):
     else:
         nothing(a, d)
     for k, (color, marker) in STATUS_STYLE.items():
-        m = d["status"] == k
+        m = (d["status"] == k) & ~d["flew"]
         if m.any():
             b.scatter(d["V_TO"][m], d["S"][m], c=color, marker=marker, s=14, label=STATUS_NAMES[k])
+    if d["flew"].any():
+        m = d["flew"]
+        b.scatter(d["V_TO"][m], d["S"][m], c="#e08000", marker="^", s=18,
+                  label=f"walked, a flight of {d['max_flight']:g} s or more (left out)")
     b.set_xlabel("push-off speed V_TO (m/s)")
     b.set_ylabel("commanded step length S (m)")
     b.set_title("(b) feasible region: outcome of every grid point")
@@ -151,7 +161,7 @@ def fig15(d, out):
 
 def fig16(d, rows, source, out):
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    walked = d["status"] == 0
+    walked = (d["status"] == 0) & ~d["flew"]
     for v, c in lines_by_speed(d):
         m = walked & (d["V_TO"] == v) & np.isfinite(d["E_m"])
         if m.any():

@@ -12,7 +12,11 @@ namespace {
 
 using store::PointStatus;
 
-bool usable(const GridPoint& p) { return p.status == PointStatus::kWalked && std::isfinite(p.E_m); }
+bool flew(const GridPoint& p, const AnalysisSettings& s) {
+  return p.status == PointStatus::kWalked && p.longest_flight_s >= s.max_flight_s;  // false for NaN
+}
+bool feasible(const GridPoint& p, const AnalysisSettings& s) { return p.status == PointStatus::kWalked && !flew(p, s); }
+bool usable(const GridPoint& p, const AnalysisSettings& s) { return feasible(p, s) && std::isfinite(p.E_m); }
 
 // Linear interpolation of y(x) at xq between (x0, y0) and (x1, y1).
 double lerp(double x0, double y0, double x1, double y1, double xq) {
@@ -69,7 +73,7 @@ LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   return f;
 }
 
-LineAnalysis analyze_line(double push_off_speed, std::vector<GridPoint> pts) {
+LineAnalysis analyze_line(double push_off_speed, std::vector<GridPoint> pts, const AnalysisSettings& settings) {
   LineAnalysis L;
   L.push_off_speed_m_per_s = push_off_speed;
   std::stable_sort(pts.begin(), pts.end(),
@@ -82,13 +86,14 @@ LineAnalysis analyze_line(double push_off_speed, std::vector<GridPoint> pts) {
     L.fell += p.status == PointStatus::kFell;
     L.failed += p.status == PointStatus::kFailed;
     L.not_run += p.status == PointStatus::kNotRun;
-    if (p.status == PointStatus::kWalked) {
+    L.flew += flew(p, settings);
+    if (feasible(p, settings)) {
       L.feasible_step_lengths_m.push_back(p.step_length_m);
       L.E_m.push_back(p.E_m);
       L.mean_speed.push_back(p.mean_speed);
       L.stride_frequency.push_back(p.stride_frequency);
     }
-    if (usable(p)) usable_idx.push_back(i);
+    if (usable(p, settings)) usable_idx.push_back(i);
   }
   if (usable_idx.size() < 2) {
     L.note = fmt::format("{} walked point{} with an E_m; an optimum needs 2", usable_idx.size(),
@@ -114,7 +119,7 @@ LineAnalysis analyze_line(double push_off_speed, std::vector<GridPoint> pts) {
   }
   const GridPoint& lo = pts[m - 1];
   const GridPoint& hi = pts[m + 1];
-  if (!usable(lo) || !usable(hi)) {
+  if (!usable(lo, settings) || !usable(hi, settings)) {
     L.note = "not refined: a grid neighbour of the minimum did not walk";
     return L;
   }
@@ -133,8 +138,9 @@ LineAnalysis analyze_line(double push_off_speed, std::vector<GridPoint> pts) {
   return L;
 }
 
-SweepAnalysis analyze(const std::vector<GridPoint>& points) {
+SweepAnalysis analyze(const std::vector<GridPoint>& points, const AnalysisSettings& settings) {
   SweepAnalysis A;
+  A.settings = settings;
   std::map<double, std::vector<GridPoint>> lines;  // by V_TO, increasing
   for (const auto& p : points) {
     lines[p.push_off_speed_m_per_s].push_back(p);
@@ -143,10 +149,11 @@ SweepAnalysis analyze(const std::vector<GridPoint>& points) {
     A.fell += p.status == PointStatus::kFell;
     A.failed += p.status == PointStatus::kFailed;
     A.not_run += p.status == PointStatus::kNotRun;
+    A.flew += flew(p, settings);
   }
   std::vector<double> v, s;
   for (auto& [vto, pts] : lines) {
-    A.lines.push_back(analyze_line(vto, std::move(pts)));
+    A.lines.push_back(analyze_line(vto, std::move(pts), settings));
     const LineAnalysis& L = A.lines.back();
     if (L.has_optimum && std::isfinite(L.optimum.mean_speed_m_per_s)) {
       v.push_back(L.optimum.mean_speed_m_per_s);

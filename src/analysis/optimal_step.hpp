@@ -21,6 +21,8 @@
 //   E_m* against V (Fig. 18)
 // A minimum at the first or last walked S of a line is flagged at_edge: the curve may fall
 // further outside the feasible region, and S* is then the constrained optimum.
+// "Walked" is a point's status; AnalysisSettings::max_flight_s can narrow it to the walks
+// without a long flight phase (the others count as `flew` and are treated as not walked).
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -41,6 +43,15 @@ struct GridPoint {
   double E_m = std::numeric_limits<double>::quiet_NaN();               // J/(kg m)
   double mean_speed = std::numeric_limits<double>::quiet_NaN();        // m/s
   double stride_frequency = std::numeric_limits<double>::quiet_NaN();  // Hz
+  double longest_flight_s = std::numeric_limits<double>::quiet_NaN();  // s (gait/flight.hpp; NaN: not recorded)
+};
+
+// Which walked points count as walking. By default every one; with max_flight_s finite, a
+// walked point whose longest flight phase lasted max_flight_s or more is left out of the
+// feasible region and the optimum (counted as `flew`): a push-off that launched the body is
+// not the walking of Sect. 2.1, whose phases keep a foot on the ground.
+struct AnalysisSettings {
+  double max_flight_s = std::numeric_limits<double>::infinity();
 };
 
 struct Optimum {
@@ -55,7 +66,8 @@ struct Optimum {
 struct LineAnalysis {
   double push_off_speed_m_per_s = 0.0;  // V_TO
   std::size_t points = 0, walked = 0, fell = 0, failed = 0, not_run = 0;
-  // the walked points, by increasing S (Fig. 15's feasible region, Fig. 16's curve)
+  std::size_t flew = 0;  // walked, but left out for a flight of max_flight_s or more
+  // the walked points (less those that flew), by increasing S (Fig. 15's feasible region, Fig. 16's curve)
   std::vector<double> feasible_step_lengths_m, E_m, mean_speed, stride_frequency;
   bool has_optimum = false;
   Optimum optimum;
@@ -75,12 +87,14 @@ struct SweepAnalysis {
   std::vector<LineAnalysis> lines;  // by increasing V_TO
   LinearFit fit;                    // S* = a V + b over the lines with an S*
   std::size_t points = 0, walked = 0, fell = 0, failed = 0, not_run = 0;
+  std::size_t flew = 0;             // walked points left out (AnalysisSettings)
+  AnalysisSettings settings;
 };
 
-SweepAnalysis analyze(const std::vector<GridPoint>& points);
+SweepAnalysis analyze(const std::vector<GridPoint>& points, const AnalysisSettings& settings = {});
 
 // One line's analysis (the points may come in any order; all share one V_TO).
-LineAnalysis analyze_line(double push_off_speed, std::vector<GridPoint> points);
+LineAnalysis analyze_line(double push_off_speed, std::vector<GridPoint> points, const AnalysisSettings& settings = {});
 
 // Least-squares line y = a x + b.
 LinearFit fit_line(const std::vector<double>& x, const std::vector<double>& y);

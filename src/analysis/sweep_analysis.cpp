@@ -56,6 +56,8 @@ void write_group(store::File& f, const SweepAnalysis& a) {
   g.write_attr_int64("fell", static_cast<std::int64_t>(a.fell));
   g.write_attr_int64("failed", static_cast<std::int64_t>(a.failed));
   g.write_attr_int64("not_run", static_cast<std::int64_t>(a.not_run));
+  g.write_attr_int64("flew", static_cast<std::int64_t>(a.flew));
+  g.write_attr_double("max_flight", a.settings.max_flight_s);
   g.write_attr_int64("lines", static_cast<std::int64_t>(a.lines.size()));
   std::int64_t with = 0;
   for (const auto& L : a.lines) with += L.has_optimum;
@@ -77,6 +79,8 @@ void write_group(store::File& f, const SweepAnalysis& a) {
       "points on the line");
   put(l.write_vector("walked", per_line_int(a, [](const LineAnalysis& L) { return L.walked; })), "1",
       "points on the line that walked");
+  put(l.write_vector("flew", per_line_int(a, [](const LineAnalysis& L) { return L.flew; })), "1",
+      "walked points left out for a flight phase of max_flight or more (biped analyze --max-flight)");
   put(l.write_vector("feasible_min_step_length", per_line(a, [](const LineAnalysis& L) {
         return L.feasible_step_lengths_m.empty() ? kNaN : L.feasible_step_lengths_m.front();
       })),
@@ -150,6 +154,7 @@ std::vector<GridPoint> grid_points(const store::SweepFileContent& c) {
     g.E_m = c.points[p].figure("E_m");
     g.mean_speed = c.points[p].figure("mean_speed");
     g.stride_frequency = c.points[p].figure("stride_frequency");
+    g.longest_flight_s = c.points[p].figure("longest_flight");  // NaN in files written before it existed
   }
   return pts;
 }

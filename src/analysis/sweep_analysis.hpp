@@ -9,10 +9,12 @@
 // /analysis, L lines (one per V_TO, increasing); every dataset has units and description:
 //   attributes  step_length_key, push_off_speed_key, program_version, git_commit, created_utc,
 //               points_total, walked, fell, failed, not_run, lines, lines_with_optimum,
+//               flew (walked points left out for a flight, AnalysisSettings), max_flight (s; inf: none),
 //               fit_valid (0/1), fit_a, fit_b (m per m/s, m), fit_r2, fit_points, fit_note,
 //               paper_fit_a (0.31), paper_fit_b (0.33)
 //   lines/push_off_speed            L  m/s      V_TO
 //   lines/points, lines/walked      L  1        points on the line, walked ones
+//   lines/flew                      L  1        walked ones left out for a flight of max_flight or more
 //   lines/feasible_min_step_length  L  m        smallest S that walked (NaN: none)
 //   lines/feasible_max_step_length  L  m        largest S that walked
 //   lines/has_optimum               L  1        1: S* found (≥ 2 walked points)

@@ -1,4 +1,4 @@
-// biped analyze OUT.h5 [--json]: the analysis of an S × V_TO sweep (Sect. 3.3.2, Figs. 15–18).
+// biped analyze OUT.h5 [--json] [--max-flight S]: the analysis of an S × V_TO sweep (Sect. 3.3.2, Figs. 15–18).
 //
 // The steps:
 //   1. read the sweep file (store/sweep_file.hpp) and its points as the analysis's GridPoints
@@ -14,6 +14,7 @@
 // could not be written; 2 bad input (no such file, not a sweep file, not an S × V_TO grid).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -45,13 +46,15 @@ std::string to_json(const std::string& file, const SweepAnalysis& a, bool writte
   j += fmt::format("\"file\": {}, ", json::string(file));
   j += fmt::format("\"points\": {}, \"walked\": {}, \"fell\": {}, \"failed\": {}, \"not_run\": {}, ", a.points, a.walked,
                    a.fell, a.failed, a.not_run);
+  j += fmt::format("\"flew\": {}, \"max_flight\": {}, ", a.flew,
+                   std::isfinite(a.settings.max_flight_s) ? json::number(a.settings.max_flight_s) : std::string("null"));
   j += "\"lines\": [";
   for (std::size_t i = 0; i < a.lines.size(); ++i) {
     const LineAnalysis& L = a.lines[i];
     j += i ? ", {" : "{";
     j += fmt::format("\"push_off_speed\": {}, ", json::number(L.push_off_speed_m_per_s));
-    j += fmt::format("\"points\": {}, \"walked\": {}, \"fell\": {}, \"failed\": {}, \"not_run\": {}, ", L.points,
-                     L.walked, L.fell, L.failed, L.not_run);
+    j += fmt::format("\"points\": {}, \"walked\": {}, \"flew\": {}, \"fell\": {}, \"failed\": {}, \"not_run\": {}, ",
+                     L.points, L.walked, L.flew, L.fell, L.failed, L.not_run);
     j += fmt::format("\"feasible_step_lengths\": {}, ", number_list(L.feasible_step_lengths_m));
     j += fmt::format("\"E_m\": {}, ", number_list(L.E_m));
     j += fmt::format("\"mean_speed\": {}, ", number_list(L.mean_speed));
@@ -86,6 +89,9 @@ std::string fmt_or_dash(double x, const char* spec) {
 std::string to_table(const std::string& file, const SweepAnalysis& a, bool written, const std::string& write_note) {
   std::string t = fmt::format("biped analyze: {} ({} points: {} walked, {} fell, {} failed{})\n", file, a.points,
                               a.walked, a.fell, a.failed, a.not_run ? fmt::format(", {} not run", a.not_run) : "");
+  if (std::isfinite(a.settings.max_flight_s))
+    t += fmt::format("  --max-flight {:g} s: {} of the {} walked points left out for a flight phase that long or longer\n",
+                     a.settings.max_flight_s, a.flew, a.walked);
   t += "  V_TO m/s  walked  feasible S (m)   S* (m)        E_m* J/(kg m)  V at S* m/s\n";
   std::string notes;
   for (const auto& L : a.lines) {
@@ -100,8 +106,8 @@ std::string to_table(const std::string& file, const SweepAnalysis& a, bool writt
       e_star = fmt_or_dash(L.optimum.E_m, "{:.3f}");
       v_star = fmt_or_dash(L.optimum.mean_speed_m_per_s, "{:.3f}");
     }
-    t += fmt::format("  {:<8.3f}  {:>3}/{:<3} {:<16} {:<13} {:<14} {}\n", L.push_off_speed_m_per_s, L.walked, L.points,
-                     feas, s_star, e_star, v_star);
+    t += fmt::format("  {:<8.3f}  {:>3}/{:<3} {:<16} {:<13} {:<14} {}\n", L.push_off_speed_m_per_s, L.walked - L.flew,
+                     L.points, feas, s_star, e_star, v_star);
     if (!L.note.empty()) notes += fmt::format("    V_TO {:.3f}: {}\n", L.push_off_speed_m_per_s, L.note);
   }
   t += "  (p: refined by a parabola through the minimum and its neighbours; e: minimum at the edge of the walked range)\n";
@@ -140,7 +146,15 @@ int run_analyze(const AnalyzeArgs& a) {
   }
 
   // 2. the analysis
-  const SweepAnalysis res = analysis::analyze(pts);
+  analysis::AnalysisSettings settings;
+  settings.max_flight_s = a.max_flight_s;
+  if (std::isfinite(settings.max_flight_s) &&
+      std::none_of(pts.begin(), pts.end(), [](const analysis::GridPoint& p) { return std::isfinite(p.longest_flight_s); })) {
+    std::fprintf(stderr, "biped analyze: %s: --max-flight %g: the file records no flight phases (longest_flight; "
+                 "sweeps before flights were recorded): run the sweep again\n", a.file.c_str(), settings.max_flight_s);
+    return kExitBadInput;
+  }
+  const SweepAnalysis res = analysis::analyze(pts, settings);
 
   // 3. into the file
   bool written = false;

@@ -2,6 +2,7 @@
 // The subcommands of the biped executable. Each lives in its own app/cmd_<name>.cpp and
 // returns the process exit code: 0 success, 1 a run or sweep had failures (results still
 // written), 2 bad input (config, flags). main.cpp parses the flags and dispatches.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,7 @@ int run_sweep(const SweepArgs& a);  // app/cmd_sweep.cpp
 struct AnalyzeArgs {
   std::string file;  // a sweep's HDF5 file
   bool json = false;
+  double max_flight_s = std::numeric_limits<double>::infinity();  // --max-flight (analysis/optimal_step.hpp)
 };
 int run_analyze(const AnalyzeArgs& a);  // app/cmd_analyze.cpp
 

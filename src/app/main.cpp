@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
   auto* analyze = app.add_subcommand("analyze", "Feasible region, optimal step length S*(V) and its fit; into /analysis");
   analyze->add_option("file", analyze_args.file, "A sweep's HDF5 file")->required();
   analyze->add_flag("--json", analyze_args.json, "One JSON object on stdout");
+  analyze->add_option("--max-flight", analyze_args.max_flight_s,
+                      "Leave out walked points with a flight phase this long or longer (s; > 0): walking keeps a foot "
+                      "on the ground")
+      ->check(CLI::PositiveNumber);
 
   BenchArgs bench_args;
   auto* bench = app.add_subcommand("bench", "Time a walk: CPU per simulated second, per step and per stage, memory");

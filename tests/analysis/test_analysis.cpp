@@ -5,6 +5,8 @@
 // next to a fall; the /analysis group written into a sweep file and read back; the command
 // and the plotting script on such a file and on one where nothing walked.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <unistd.h>
 
 #include <cmath>
@@ -170,6 +172,49 @@ TEST(AnalysisSynthetic, MinimaAtTheEdgeOrNextToAFallAreNotRefined) {
   EXPECT_NE(L1.note.find("did not walk"), std::string::npos) << L1.note;
 }
 
+// --max-flight: a walked point whose longest flight phase reaches the limit counts as flown,
+// not walked; a point without a recorded flight (NaN) is never left out.
+TEST(AnalysisSynthetic, MaxFlightLeavesOutTheWalksThatFlew) {
+  auto pts = synthetic();
+  const Truth t = truth(1.0);
+  double s_min = 0.0;
+  for (auto& p : pts) {
+    if (p.status != PointStatus::kWalked) continue;
+    p.longest_flight_s = 0.03;  // hops
+    if (p.push_off_speed_m_per_s == 1.0 && std::fabs(p.step_length_m - t.s0) < 0.005) {
+      p.longest_flight_s = 0.2;  // the line's grid minimum launched the body
+      s_min = p.step_length_m;
+    }
+    if (p.push_off_speed_m_per_s == 1.2) p.longest_flight_s = NAN;  // not recorded
+  }
+  ASSERT_GT(s_min, 0.0);
+  const SweepAnalysis all = biped::analysis::analyze(pts);
+  biped::analysis::AnalysisSettings strict;
+  strict.max_flight_s = 0.05;
+  const SweepAnalysis a = biped::analysis::analyze(pts, strict);
+  EXPECT_EQ(all.flew, 0u);
+  EXPECT_EQ(a.flew, 1u);
+  EXPECT_EQ(a.walked, all.walked);  // the status is unchanged; the point is left out
+  for (std::size_t i = 0; i < a.lines.size(); ++i) {
+    const auto& L = a.lines[i];
+    const auto& A = all.lines[i];
+    if (L.push_off_speed_m_per_s != 1.0) {
+      EXPECT_EQ(L.flew, 0u);
+      EXPECT_EQ(L.feasible_step_lengths_m, A.feasible_step_lengths_m);
+      EXPECT_EQ(L.optimum.step_length_m, A.optimum.step_length_m);
+      continue;
+    }
+    EXPECT_EQ(L.flew, 1u);
+    EXPECT_EQ(L.feasible_step_lengths_m.size() + 1, A.feasible_step_lengths_m.size());
+    EXPECT_EQ(std::count(L.feasible_step_lengths_m.begin(), L.feasible_step_lengths_m.end(), s_min), 0);
+    ASSERT_TRUE(L.has_optimum);
+    EXPECT_EQ(A.optimum.grid_step_length_m, s_min);
+    EXPECT_NE(L.optimum.grid_step_length_m, s_min);
+    EXPECT_FALSE(L.optimum.refined);  // its neighbour (the flown minimum) does not count as walked
+    EXPECT_NE(L.note.find("did not walk"), std::string::npos) << L.note;
+  }
+}
+
 TEST(AnalysisSynthetic, NothingWalked) {
   auto pts = synthetic();
   for (auto& p : pts) p.status = PointStatus::kFell, p.E_m = NAN;
@@ -188,7 +233,9 @@ TEST(AnalysisSynthetic, NothingWalked) {
 using biped::testing::TempDir;
 
 // A sweep file holding the synthetic grid (as `biped sweep` would write it).
-void write_synthetic_file(const std::string& path, bool nothing_walked) {
+// with_flights: every walked point records a 10 ms hop as its longest flight, except those at
+// V_TO 1.0 longer than that line's S0 + 0.05, which record a 0.2 s flight.
+void write_synthetic_file(const std::string& path, bool nothing_walked, bool with_flights = false) {
   biped::store::SweepFileContent c;
   c.status = "complete";
   c.sweep_yaml = "synthetic";
@@ -207,6 +254,9 @@ void write_synthetic_file(const std::string& path, bool nothing_walked) {
       r.figures[static_cast<std::size_t>(biped::store::point_figure_index("E_m"))] = g.E_m;
       r.figures[static_cast<std::size_t>(biped::store::point_figure_index("mean_speed"))] = g.mean_speed;
       r.figures[static_cast<std::size_t>(biped::store::point_figure_index("stride_frequency"))] = g.stride_frequency;
+      if (with_flights)
+        r.figures[static_cast<std::size_t>(biped::store::point_figure_index("longest_flight"))] =
+            (g.push_off_speed_m_per_s == 1.0 && g.step_length_m > truth(1.0).s0 + 0.05) ? 0.2 : 0.01;
     } else {
       r.message = "fell";
     }
@@ -288,6 +338,23 @@ TEST(AnalysisCli, AnalyzeJsonAndTheFigures) {
   EXPECT_EQ(t.rc, 0) << t.err;
   EXPECT_NE(t.out.find("fit S* = a V + b: a = 0.3100, b = 0.3300 m, r² = 1.0000 over 8 lines"), std::string::npos)
       << t.out;
+  // --max-flight on a file without flight figures, or not positive: bad input
+  const Cmd mf = run(std::string("'") + BIPED_BINARY + "' analyze '" + path + "' --max-flight 0.05", d);
+  EXPECT_EQ(mf.rc, 2) << mf.out;
+  EXPECT_NE(mf.err.find("records no flight phases"), std::string::npos) << mf.err;
+  EXPECT_EQ(run(std::string("'") + BIPED_BINARY + "' analyze '" + path + "' --max-flight 0", d).rc, 2);
+  // ... and on one with them: the flown points are counted and left out
+  const std::string flights = d.file("flights.h5");
+  write_synthetic_file(flights, false, true);
+  std::size_t expect_flew = 0;
+  for (const auto& g : synthetic())
+    expect_flew += g.status == PointStatus::kWalked && g.push_off_speed_m_per_s == 1.0 && g.step_length_m > truth(1.0).s0 + 0.05;
+  ASSERT_GT(expect_flew, 0u);
+  const Cmd fj = run(std::string("'") + BIPED_BINARY + "' analyze '" + flights + "' --max-flight 0.1 --json", d);
+  EXPECT_EQ(fj.rc, 0) << fj.err;
+  EXPECT_NE(fj.out.find("\"flew\": " + std::to_string(expect_flew) + ", \"max_flight\": 0.1"), std::string::npos) << fj.out;
+  const Cmd fa = run(std::string("'") + BIPED_BINARY + "' analyze '" + flights + "' --json", d);
+  EXPECT_NE(fa.out.find("\"flew\": 0, \"max_flight\": null"), std::string::npos) << fa.out;
   // not a sweep file, no file: bad input
   std::ofstream(d.file("junk.h5")) << "junk";
   EXPECT_EQ(run(std::string("'") + BIPED_BINARY + "' analyze '" + d.file("junk.h5") + "'", d).rc, 2);
