@@ -31,6 +31,9 @@ FlightSummary find_flights(const plant::Trajectory& tr) {
   bool in_flight = airborne();
   double start = t0;
   auto close = [&](double t_end, bool landed) {
+    // events of one instant in an unlucky order (the last point leaves as another lands) are
+    // not a flight
+    if (!(t_end > start)) return;
     FlightPhase f;
     f.t_start_s = start;
     f.duration_s = t_end - start;

@@ -41,6 +41,12 @@ TEST(GaitFlight, NoneWhileAPointStaysOnTheGround) {
   event(tr, 0.40, model::kHeelL, ContactMode::kAir, ContactMode::kStick);
   event(tr, 0.45, model::kBallR, ContactMode::kStick, ContactMode::kSlideForward);
   event(tr, 0.50, model::kBallR, ContactMode::kSlideForward, ContactMode::kAir);
+  // the left foot rolls onto its ball; then at one instant its ball leaves as the right heel
+  // lands, the leaving listed first
+  event(tr, 0.60, model::kBallL, ContactMode::kAir, ContactMode::kStick);
+  event(tr, 0.65, model::kHeelL, ContactMode::kStick, ContactMode::kAir);
+  event(tr, 0.70, model::kBallL, ContactMode::kStick, ContactMode::kAir);
+  event(tr, 0.70, model::kHeelR, ContactMode::kAir, ContactMode::kStick);
   const gait::FlightSummary f = gait::find_flights(tr);
   EXPECT_EQ(f.count(), 0);
   EXPECT_EQ(f.total_s, 0.0);
