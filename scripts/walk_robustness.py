@@ -113,6 +113,38 @@ def first_long_flight(d):
     return t, ""
 
 
+def swing_flight_knee(d, h5path):
+    """For a walk whose first flight of FLIGHT_S or more begins in a swing: the stance knee's
+    flexion at that swing's toe-off (deg) and its fastest extension from the toe-off to the
+    flight (deg/s), from the walk's file (the definitions of swing_report.py); None when the
+    flight is not in a swing, or h5py is missing."""
+    t_flight, where = first_long_flight(d)
+    if where != "swing":
+        return None
+    try:
+        import h5py
+        import numpy as np
+    except ImportError:
+        return None
+    step = next(a for a in d["steps_detail"]
+                if a["t_toe_off"] <= t_flight and (a["t_heel_contact"] <= 0.0 or t_flight <= a["t_heel_contact"]))
+    stance = 0 if step["swing"] == "left" else 1
+    with h5py.File(h5path, "r") as f:
+        t = f["runs/0/time"][:]
+        knee = f["runs/0/joint_angle"][:, 3 * stance + 1]
+    m = (t >= step["t_toe_off"]) & (t <= t_flight)
+    if m.sum() < 2:
+        return None
+    rate = np.degrees(np.gradient(knee, t))[m]
+    return {"knee_flexion_toe_off_deg": float(-np.degrees(knee[m][0])), "knee_peak_extension_rate_deg_per_s": float(rate.max())}
+
+
+def median(v):
+    v = sorted(v)
+    n = len(v)
+    return None if n == 0 else (v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2]))
+
+
 def walk(biped, config, sets, speed, angle, workdir):
     out = os.path.join(workdir, f"walk_{speed}_{angle}.h5")
     cmd = [biped, "simulate", config, "--json", "-o", out]
@@ -128,6 +160,7 @@ def walk(biped, config, sets, speed, angle, workdir):
         sys.stderr.write(f"biped gave no JSON for speed {speed}, angle {angle}: {r.stderr}\n")
         sys.exit(1)
     if os.path.exists(out):
+        d["_swing_flight_knee"] = swing_flight_knee(d, out)
         os.remove(out)
     return d
 
@@ -170,6 +203,7 @@ def main():
             "step_lengths": [round(s["step_length"], 3) for s in d["steps_detail"]],
             "flights": d.get("flights"), "longest_flight": d.get("longest_flight"),
             "first_long_flight": first_long_flight(d)[0], "first_long_flight_in": first_long_flight(d)[1],
+            "swing_flight_knee": d.get("_swing_flight_knee"),
             **{k: d.get(k) for k in DESCRIPTORS},
         })
     goods = [r["good_steps"] for r in rows]
@@ -190,6 +224,11 @@ def main():
             for r in rows),
         "fell_after_flight_in": {where: sum(r["status"] != "walked" and r["first_long_flight_in"] == where for r in rows)
                                  for where in ("double support", "swing")},
+        # those falls whose flight began in a swing: the stance knee at that swing's toe-off
+        "fell_after_swing_flight_knee": {
+            k: median([r["swing_flight_knee"][k] for r in rows
+                       if r["status"] != "walked" and r["swing_flight_knee"] is not None])
+            for k in ("knee_flexion_toe_off_deg", "knee_peak_extension_rate_deg_per_s")},
         "runs": rows,
     }
     if a.json:
@@ -208,6 +247,10 @@ def main():
         print(f"  {summary['fell_after_flight']} of the {falls} falls came after a flight of {FLIGHT_S} s or more "
               f"({summary['fell_within_half_a_second_of_flight']} within 0.5 s of it; it began in double support "
               f"{fi['double support']} times, in a swing {fi['swing']} times)")
+        kn = summary["fell_after_swing_flight_knee"]
+        if kn["knee_flexion_toe_off_deg"] is not None:
+            print(f"  in a swing: the stance knee flexed a median {kn['knee_flexion_toe_off_deg']:.1f} deg at its toe-off, "
+                  f"extended at up to a median {kn['knee_peak_extension_rate_deg_per_s']:.0f} deg/s before the flight")
     wm = summary["walked_means"]
     if wm["walks"]:
         print("  means over the walks that walked (± standard error): " + ", ".join(

@@ -2,6 +2,7 @@
 """Smoke test of scripts/walk_robustness.py: one start of the basic gait, JSON and the text form,
 and its good-step count against the walk's own step records."""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -73,6 +74,28 @@ for t, where in ((0.6, "double support"), (0.7, "double support"), (0.715, "doub
     got = walk_robustness.first_long_flight({"steps_detail": steps, "flights_detail": [hop, {"t_start": t, "duration": 0.1}]})
     assert got == (t, where), (t, got)
 assert walk_robustness.first_long_flight({"steps_detail": steps, "flights_detail": [hop]}) == (None, "")
+assert run["swing_flight_knee"] is None  # no long flight
+assert walk_robustness.median([3.0, 1.0, 2.0]) == 2.0 and walk_robustness.median([4.0, 1.0]) == 2.5
+assert walk_robustness.median([]) is None
+# the knee figures of a swing flight, on a synthetic file: the right leg swings from 0.7 s, so
+# the left knee (column 4) is the stance knee: flexed 0.5 rad at 0.7 s, extending at 2 rad/s
+with tempfile.TemporaryDirectory() as tmp:
+    import h5py
+    import numpy as np
+    t = np.arange(0, 1.2005, 1e-3)
+    angle = np.zeros((len(t), 6))
+    angle[:, 4] = -0.5 + 2.0 * np.clip(t - 0.7, 0, None)
+    path = os.path.join(tmp, "k.h5")
+    with h5py.File(path, "w") as f:
+        f["runs/0/time"] = t
+        f["runs/0/joint_angle"] = angle
+    dd = {"steps_detail": [dict(steps[0], swing="left"), dict(steps[1], swing="right")],
+         "flights_detail": [{"t_start": 0.9, "duration": 0.1}]}
+    k = walk_robustness.swing_flight_knee(dd, path)
+    assert abs(k["knee_flexion_toe_off_deg"] - math.degrees(0.5)) < 1e-9, k
+    assert abs(k["knee_peak_extension_rate_deg_per_s"] - math.degrees(2.0)) < 1e-6, k
+    dd["flights_detail"] = [{"t_start": 0.6, "duration": 0.1}]  # in the double support: none
+    assert walk_robustness.swing_flight_knee(dd, path) is None
 if run["status"] == "walked":
     assert d["walked_means"]["E_m"]["mean"] == run["E_m"] and d["walked_means"]["E_m"]["sem"] == 0.0
 r = subprocess.run([sys.executable, script, cfg, "--speeds", "x"], capture_output=True, text=True)
