@@ -43,6 +43,8 @@ def good_steps(steps, commanded):
 
 # The gait figures of each walk (biped simulate --json) that the summary averages.
 FLIGHT_S = 0.05  # s: a flight phase this long is not a hop at a toe-off (scripts/reproduce.py)
+LAUNCH_FIGURES = ("com_vx_start_m_per_s", "com_vy_start_m_per_s", "com_vy_end_m_per_s", "front_vertical_impulse_Ns",
+                  "back_vertical_impulse_Ns", "front_knee_flexion_mean_deg")
 TOE_OFF_WINDOW_S = 0.02  # s: a flight that begins this soon after a toe-off is the push-off's
 DESCRIPTORS = ("mean_speed", "step_length", "step_time", "double_support_time", "push_off_speed", "E_m")
 
@@ -139,6 +141,31 @@ def swing_flight_knee(d, h5path):
     return {"knee_flexion_toe_off_deg": float(-np.degrees(knee[m][0])), "knee_peak_extension_rate_deg_per_s": float(rate.max())}
 
 
+def push_off_launch(d, h5path):
+    """For a walk whose first flight of FLIGHT_S or more begins in a double support (a push-off
+    that launched the body): that push-off's row of swing_report.py --push-off (the CoM's speed
+    and vertical velocity at heel contact and toe-off, the feet's vertical impulses, the front
+    knee's flexion, the joints' moments); None otherwise, or without h5py."""
+    t_flight, where = first_long_flight(d)
+    if where != "double support":
+        return None
+    try:
+        import h5py
+        import numpy as np
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import swing_report
+    except ImportError:
+        return None
+    with h5py.File(h5path, "r") as f:
+        rows = swing_report.push_offs(f["runs/0"], np)
+    st = d["steps_detail"]
+    for r in rows:
+        i = r["step"] - 1
+        if i + 1 < len(st) and st[i]["t_heel_contact"] <= t_flight <= st[i + 1]["t_toe_off"] + TOE_OFF_WINDOW_S:
+            return r
+    return None
+
+
 def median(v):
     v = sorted(v)
     n = len(v)
@@ -161,6 +188,7 @@ def walk(biped, config, sets, speed, angle, workdir):
         sys.exit(1)
     if os.path.exists(out):
         d["_swing_flight_knee"] = swing_flight_knee(d, out)
+        d["_push_off_launch"] = push_off_launch(d, out)
         os.remove(out)
     return d
 
@@ -204,6 +232,7 @@ def main():
             "flights": d.get("flights"), "longest_flight": d.get("longest_flight"),
             "first_long_flight": first_long_flight(d)[0], "first_long_flight_in": first_long_flight(d)[1],
             "swing_flight_knee": d.get("_swing_flight_knee"),
+            "push_off_launch": d.get("_push_off_launch"),
             **{k: d.get(k) for k in DESCRIPTORS},
         })
     goods = [r["good_steps"] for r in rows]
@@ -229,6 +258,11 @@ def main():
             k: median([r["swing_flight_knee"][k] for r in rows
                        if r["status"] != "walked" and r["swing_flight_knee"] is not None])
             for k in ("knee_flexion_toe_off_deg", "knee_peak_extension_rate_deg_per_s")},
+        # ... and those launched by a push-off: that push-off (swing_report.py --push-off)
+        "fell_after_push_off_launch": {
+            k: median([r["push_off_launch"][k] for r in rows
+                       if r["status"] != "walked" and r["push_off_launch"] is not None])
+            for k in LAUNCH_FIGURES},
         "runs": rows,
     }
     if a.json:
@@ -247,6 +281,12 @@ def main():
         print(f"  {summary['fell_after_flight']} of the {falls} falls came after a flight of {FLIGHT_S} s or more "
               f"({summary['fell_within_half_a_second_of_flight']} within 0.5 s of it; it began in double support "
               f"{fi['double support']} times, in a swing {fi['swing']} times)")
+        la = summary["fell_after_push_off_launch"]
+        if la["com_vx_start_m_per_s"] is not None:
+            print(f"  in double support (medians): CoM at heel contact {la['com_vx_start_m_per_s']:.2f} m/s, "
+                  f"vy {la['com_vy_start_m_per_s']:+.2f}; at toe-off vy {la['com_vy_end_m_per_s']:+.2f} m/s; vertical "
+                  f"impulse front {la['front_vertical_impulse_Ns']:.1f}, back {la['back_vertical_impulse_Ns']:.1f} N s; "
+                  f"front knee {la['front_knee_flexion_mean_deg']:.1f} deg")
         kn = summary["fell_after_swing_flight_knee"]
         if kn["knee_flexion_toe_off_deg"] is not None:
             print(f"  in a swing: the stance knee flexed a median {kn['knee_flexion_toe_off_deg']:.1f} deg at its toe-off, "

@@ -98,6 +98,18 @@ with tempfile.TemporaryDirectory() as tmp:
     assert walk_robustness.swing_flight_knee(dd, path) is None
 if run["status"] == "walked":
     assert d["walked_means"]["E_m"]["mean"] == run["E_m"] and d["walked_means"]["E_m"]["sem"] == 0.0
+# a push-off launch: the passive-ankle walk (README "Reproduction") flies after its first push-off
+# over the passive foot; the run's push_off_launch is that push-off's swing_report.py row
+pa = os.path.join(root, "configs", "passive_ankle.yaml")
+r = subprocess.run([sys.executable, script, pa, "--speeds", "1.25", "--angles", "15", "--jobs", "1", "--json",
+                    "--biped", biped], capture_output=True, text=True)
+assert r.returncode == 0, r.stderr
+d = json.loads(r.stdout)
+run = d["runs"][0]
+assert run["first_long_flight_in"] == "double support", run
+la = run["push_off_launch"]
+assert la is not None and la["com_vy_end_m_per_s"] > 0.0 and la["front_vertical_impulse_Ns"] > 0.0, la
+assert d["fell_after_push_off_launch"]["com_vy_end_m_per_s"] == la["com_vy_end_m_per_s"]
 r = subprocess.run([sys.executable, script, cfg, "--speeds", "x"], capture_output=True, text=True)
 assert r.returncode == 2, r.returncode
 print("ok")
