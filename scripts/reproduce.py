@@ -41,6 +41,8 @@ import subprocess
 import sys
 import time
 
+import walk_robustness  # scripts/: flight phases among the steps, and their threshold
+
 try:
     import numpy as np
     import h5py
@@ -116,8 +118,7 @@ EXPERIMENTS = [
 # one shorter than FLIGHT_NEGLIGIBLE_S (a few milliseconds' hop while the back toe lifts off)
 # is not counted against the walk, a longer one (a push-off that launched the body: the
 # "swing" after it is ballistic, 0.1-0.2 s) is.
-FLIGHT_NEGLIGIBLE_S = 0.05
-TOE_OFF_WINDOW_S = 0.02  # s: a flight that begins this soon after a toe-off is the push-off's
+FLIGHT_NEGLIGIBLE_S = walk_robustness.FLIGHT_S  # 0.05 s, the robustness script's threshold
 for _e in EXPERIMENTS:
     _e["quantities"].append(Q("walking (no flight phase)", "no_flight", "yes"))
 
@@ -204,18 +205,9 @@ def long_flights(run):
 
 
 def flight_phase(run, t):
-    """'double support' when t lies in one or within TOE_OFF_WINDOW_S after its toe-off (which
-    the walker times at its samples, up to one sample time after the lift-off: the CoM is
-    already rising from the push-off), 'swing' when later in a swing, else ''."""
-    st = run.get("steps_detail", [])
-    for a, b in zip(st, st[1:]):
-        if number(a.get("t_heel_contact")) and a["t_heel_contact"] <= t <= b["t_toe_off"] + TOE_OFF_WINDOW_S:
-            return "double support"
-    for a in st:
-        hc = a.get("t_heel_contact")
-        if a["t_toe_off"] <= t and (not number(hc) or hc <= 0 or t <= hc):
-            return "swing"
-    return ""
+    """'double support' (the push-off launched the body), 'swing' or '': where a flight that
+    begins at t lies among the run's steps (walk_robustness.flight_step)."""
+    return walk_robustness.flight_step(run.get("steps_detail", []), t)[0]
 
 
 def flight_text(run):

@@ -25,6 +25,7 @@ Exit status 2 for bad arguments, 1 if biped could not be run.
 import argparse
 import concurrent.futures
 import json
+import math
 import os
 import subprocess
 import sys
@@ -94,25 +95,35 @@ def print_compare(path_a, path_b):
         print(f"  {k:22s} {ma:10.4f} {mb:10.4f} {d:+8.2f}% {se:6.2f}%")
 
 
+def flight_step(steps, t):
+    """Where a flight phase that begins at t lies among a walk's steps (its JSON's
+    steps_detail): ('double support', i) when between step i's heel contact and TOE_OFF_WINDOW_S
+    after step i + 1's toe-off — the push-off launched the body (the CoM is already rising, and
+    the walker times a toe-off at its sample, up to one sample time after the lift-off);
+    ('swing', i) when later in step i's swing, before its heel contact; ('', None) otherwise.
+    A heel contact of 0 (or missing, or not finite) is a step that did not land. Also used by
+    scripts/reproduce.py."""
+    def landed_at(a):
+        x = a.get("t_heel_contact")
+        return x if isinstance(x, (int, float)) and math.isfinite(x) else 0.0
+    for i, (a, b) in enumerate(zip(steps, steps[1:])):
+        if 0.0 < landed_at(a) <= t <= b["t_toe_off"] + TOE_OFF_WINDOW_S:
+            return "double support", i
+    for i, a in enumerate(steps):
+        if a["t_toe_off"] <= t and (landed_at(a) <= 0.0 or t <= landed_at(a)):
+            return "swing", i
+    return "", None
+
+
 def first_long_flight(d):
     """(t_start, 'double support' | 'swing' | '') of the walk's first flight phase of FLIGHT_S
-    or more, from its JSON (flights_detail against steps_detail); (None, '') if none. A flight
-    that begins between a heel contact and TOE_OFF_WINDOW_S after the next toe-off belongs to
-    the double support: the push-off launched the body (the CoM is already rising, and the
-    walker times a toe-off at its sample, up to one sample time after the lift-off); one later
-    in a swing, before that step's heel contact, began in the swing."""
+    or more, from its JSON (flights_detail against steps_detail, flight_step); (None, '') if
+    none."""
     long = [f for f in d.get("flights_detail", []) if f["duration"] >= FLIGHT_S]
     if not long:
         return None, ""
     t = long[0]["t_start"]
-    st = d.get("steps_detail", [])
-    for a, b in zip(st, st[1:]):
-        if 0.0 < a["t_heel_contact"] <= t <= b["t_toe_off"] + TOE_OFF_WINDOW_S:
-            return t, "double support"
-    for a in st:
-        if a["t_toe_off"] <= t and (a["t_heel_contact"] <= 0.0 or t <= a["t_heel_contact"]):
-            return t, "swing"
-    return t, ""
+    return t, flight_step(d.get("steps_detail", []), t)[0]
 
 
 def swing_flight_knee(d, h5path):
@@ -120,7 +131,8 @@ def swing_flight_knee(d, h5path):
     flexion at that swing's toe-off (deg) and its fastest extension from the toe-off to the
     flight (deg/s), from the walk's file (the definitions of swing_report.py); None when the
     flight is not in a swing, or h5py is missing."""
-    t_flight, where = first_long_flight(d)
+    t_flight, _ = first_long_flight(d)
+    where, i = flight_step(d.get("steps_detail", []), t_flight) if t_flight is not None else ("", None)
     if where != "swing":
         return None
     try:
@@ -128,8 +140,7 @@ def swing_flight_knee(d, h5path):
         import numpy as np
     except ImportError:
         return None
-    step = next(a for a in d["steps_detail"]
-                if a["t_toe_off"] <= t_flight and (a["t_heel_contact"] <= 0.0 or t_flight <= a["t_heel_contact"]))
+    step = d["steps_detail"][i]
     stance = 0 if step["swing"] == "left" else 1
     with h5py.File(h5path, "r") as f:
         t = f["runs/0/time"][:]
@@ -146,7 +157,8 @@ def push_off_launch(d, h5path):
     that launched the body): that push-off's row of swing_report.py --push-off (the CoM's speed
     and vertical velocity at heel contact and toe-off, the feet's vertical impulses, the front
     knee's flexion, the joints' moments); None otherwise, or without h5py."""
-    t_flight, where = first_long_flight(d)
+    t_flight, _ = first_long_flight(d)
+    where, i = flight_step(d.get("steps_detail", []), t_flight) if t_flight is not None else ("", None)
     if where != "double support":
         return None
     try:
@@ -158,12 +170,8 @@ def push_off_launch(d, h5path):
         return None
     with h5py.File(h5path, "r") as f:
         rows = swing_report.push_offs(f["runs/0"], np)
-    st = d["steps_detail"]
-    for r in rows:
-        i = r["step"] - 1
-        if i + 1 < len(st) and st[i]["t_heel_contact"] <= t_flight <= st[i + 1]["t_toe_off"] + TOE_OFF_WINDOW_S:
-            return r
-    return None
+    # the push-off after step i's heel contact (swing_report numbers steps from 1)
+    return next((r for r in rows if r["step"] == i + 1), None)
 
 
 def median(v):
@@ -230,7 +238,7 @@ def main():
             "push_off_speeds": [round(s["push_off_speed"], 3) for s in d["steps_detail"]],
             "step_lengths": [round(s["step_length"], 3) for s in d["steps_detail"]],
             "flights": d.get("flights"), "longest_flight": d.get("longest_flight"),
-            "first_long_flight": first_long_flight(d)[0], "first_long_flight_in": first_long_flight(d)[1],
+            **dict(zip(("first_long_flight", "first_long_flight_in"), first_long_flight(d))),
             "swing_flight_knee": d.get("_swing_flight_knee"),
             "push_off_launch": d.get("_push_off_launch"),
             **{k: d.get(k) for k in DESCRIPTORS},
