@@ -174,7 +174,8 @@ simulation:
 # ---- initial state (coordinates: src/model/types.hpp) -----------------------------------------
 initial_state:
   posture: standing          # one of: standing (upright, joints at neutral, feet flat),
-                             # walking (the start of a swing phase, moving forward; see walking)
+                             # walking (the start of a swing phase, moving forward; see walking),
+                             # recorded (a recorded walk's state at a toe-off; see recorded)
   drop_height: 0             # m, in [0, 2]: soles this high above the floor at the start
   # q: [hip x, hip y, φ trunk, φ thigh r, φ shank r, φ foot r, φ thigh l, φ shank l, φ foot l]
   # (m, m, then absolute segment angles from the vertical in deg); replaces the posture.
@@ -191,6 +192,9 @@ initial_state:
     swing_knee_flexion_rate: 3   # rad/s: the knee still flexing
     trunk_angle: 0           # deg, forward lean +
     penetration: 0.0002      # m: stance sole in the ground (about the static load)
+  recorded:                  # posture: recorded — where a recorded walk was, at one of its toe-offs
+    file: ""                 # a walk's HDF5 (biped simulate -o, or a sweep point's run file), from the working directory
+    toe_off: 1               # which toe-off (1: its first swing, t = 0); q, q̇, contacts, u(k−1) restored (store/walk_start.hpp)
 
 # ---- controller (Sect. 2.3) ----------------------------------------------------------------
 controller:

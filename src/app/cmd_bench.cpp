@@ -48,6 +48,7 @@
 #include "config/error.hpp"
 #include "config/run_config.hpp"
 #include "gait/walker.hpp"
+#include "store/walk_start.hpp"
 
 namespace biped::app {
 
@@ -296,8 +297,9 @@ std::string to_table(const Report& r) {
 }
 
 RunFigures run_once(const config::RunConfig& c, const gait::WalkSettings& ws) {
+  const gait::StartState start = store::walk_start_of(c);
   const auto w0 = std::chrono::steady_clock::now();
-  gait::WalkResult r = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+  gait::WalkResult r = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, start, ws);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   RunFigures f;
   f.cpu_s = r.cpu_seconds;

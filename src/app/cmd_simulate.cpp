@@ -52,6 +52,7 @@
 #include "store/hdf5.hpp"
 #include "store/metadata.hpp"
 #include "store/trajectory.hpp"
+#include "store/walk_start.hpp"
 
 namespace biped::app {
 
@@ -91,7 +92,23 @@ class BadInput : public std::runtime_error {
 
 // ---- 2. the initial state ----
 
+// The walk's start for controller qdmc (the walking posture or a recorded walk's toe-off;
+// initial_state.q does not apply to a walk).
+gait::StartState walk_start(const config::RunConfig& c) {
+  try {
+    return store::walk_start_of(c);
+  } catch (const store::StoreError& e) {
+    throw BadInput(fmt::format("initial_state.recorded (file '{}', toe_off {}): {}", c.initial.recorded.file,
+                               c.initial.recorded.toe_off, e.what()));
+  }
+}
+
 plant::PlantState initial_state(const config::RunConfig& c) {
+  if (!c.initial.has_q && c.initial.posture == config::Posture::kRecorded) {
+    plant::PlantState s = walk_start(c).state;
+    if (!s.x.allFinite()) throw BadInput("initial_state: the recorded state is not finite");
+    return s;
+  }
   model::VecQd q = model::VecQd::Constant(std::nan(""));
   model::VecQd qd = model::VecQd::Zero();
   for (int i = 0; i < model::kNq; ++i) qd[i] = c.initial.qdot[i];  // radians already
@@ -105,6 +122,8 @@ plant::PlantState initial_state(const config::RunConfig& c) {
       case config::Posture::kWalking:
         gait::walking_start_state(c.model, c.initial.walking, q, qd);
         break;
+      case config::Posture::kRecorded:
+        break;  // above
     }
   }
   if (!q.allFinite() || !qd.allFinite())
@@ -294,9 +313,13 @@ int run_simulate(const SimulateArgs& a) {
   // 2. the driver and the initial state
   Driver driver;
   plant::PlantState x0;
+  gait::StartState start;  // the walk's (driver empty: controller qdmc)
   try {
     driver = driver_for(c);
-    x0 = initial_state(c);
+    if (driver)
+      x0 = initial_state(c);
+    else
+      start = walk_start(c);
   } catch (const BadInput& e) {
     std::fprintf(stderr, "%s: %s\n", a.config.c_str(), e.what());
     return kExitBadInput;
@@ -334,7 +357,7 @@ int run_simulate(const SimulateArgs& a) {
     file.flush();
 
     // 5. the run (walking, controller qdmc, has its own run, file layout and summary)
-    if (!driver) return simulate_walk(c, output, file, a.json);
+    if (!driver) return simulate_walk(c, start, output, file, a.json);
     const RunOutcome o = driver(x0);
 
     // 6. the results

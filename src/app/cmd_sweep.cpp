@@ -46,6 +46,7 @@
 
 #include "biped/version.hpp"
 #include "mpi/sweep_mpi.hpp"
+#include "store/walk_start.hpp"
 #endif
 
 namespace biped::app {
@@ -102,6 +103,19 @@ Loaded load(const SweepArgs& a, bool make_output_dir) {
     l.code = kExitBadInput;
     l.error = e.what();
     return l;
+  }
+  if (l.spec.num_points() > 0) {  // a recorded start that cannot be read fails every point: refuse it now
+    const config::RunConfig c0 = l.spec.point_config(0);
+    if (c0.initial.posture == config::Posture::kRecorded) {
+      try {
+        store::walk_start_of(c0);
+      } catch (const store::StoreError& e) {
+        l.code = kExitBadInput;
+        l.error = fmt::format("{}: initial_state.recorded (file '{}', toe_off {}): {}", a.sweep,
+                              c0.initial.recorded.file, c0.initial.recorded.toe_off, e.what());
+        return l;
+      }
+    }
   }
   l.output = a.output;
   if (l.output.empty()) {

@@ -137,10 +137,11 @@ std::string to_table(const config::RunConfig& c, const gait::WalkResult& r, cons
 
 }  // namespace
 
-int simulate_walk(const config::RunConfig& c, const std::string& output, store::File& file, bool json) {
+int simulate_walk(const config::RunConfig& c, const gait::StartState& start, const std::string& output,
+                  store::File& file, bool json) {
   gait::WalkSettings ws;
   ws.record_rate_hz = std::max(1000.0, c.simulation.record_rate_Hz);
-  const gait::WalkResult r = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+  const gait::WalkResult r = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, start, ws);
   const gait::GaitSummary s = gait::summarize(c.model, r);
   store::Group run = file.create_group("runs/0");
   store::write_walk(run, r, s);

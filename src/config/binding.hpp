@@ -18,6 +18,7 @@
 //   v.field(key, double&, Unit, Range, doc)                      a number
 //   v.field(key, int&, Range, doc)                               an integer
 //   v.field(key, bool&, doc)                                     true / false
+//   v.field(key, std::string&, doc)                              text ("" when absent)
 //   v.field(key, model::Vec2d&, Unit, Range, doc)                [x, y]
 //   v.field(key, std::array<double,N>&, std::array<Unit,N>, Range, doc)   a list of N numbers
 //   v.optional_field(key, bool& given, std::array<double,N>&, units, Range, doc)

@@ -38,6 +38,10 @@ void KeyLister::field(const char* key, bool& x, const char* doc) {
   add(key, "bool", "", "true, false", format_bool(x), doc);
 }
 
+void KeyLister::field(const char* key, std::string& x, const char* doc) {
+  add(key, "text", "", "", format_text(x), doc);
+}
+
 void KeyLister::field(const char* key, model::Vec2d& p, Unit u, Range r, const char* doc) {
   const double xy[2] = {p.x, p.y};
   const Unit units[2] = {u, u};

@@ -24,7 +24,14 @@ struct SimulationSettings {
   double record_rate_Hz = 500.0;  // samples per second stored in the trajectories
 };
 
-enum class Posture { kStanding, kWalking };
+enum class Posture { kStanding, kWalking, kRecorded };
+
+// A start where a recorded walk was (store/walk_start.hpp): its state at a toe-off.
+struct RecordedStart {
+  std::string file;  // a walk's HDF5 file (biped simulate -o, or a sweep point's run file);
+                     // relative paths from the working directory, as -o's are
+  int toe_off = 1;   // which of its toe-offs (1: the first swing's start, t = 0)
+};
 
 // The state at t = 0. Coordinates as in model/types.hpp: hip x, hip y, seven absolute
 // segment angles from the vertical.
@@ -32,6 +39,7 @@ struct InitialState {
   Posture posture = Posture::kStanding;    // standing: the neutral standing posture;
                                            // walking: the start of a swing (gait::WalkingStart)
   gait::WalkingStart walking;              // the walking start's parameters
+  RecordedStart recorded;                  // posture recorded: the file and toe-off
   double drop_height_m = 0.0;              // soles this high above the floor at the start
   bool has_q = false;                      // true: q below replaces the posture
   std::array<double, model::kNq> q{};      // m, m, rad × 7
@@ -78,14 +86,23 @@ inline const std::array<Unit, model::kNq> kQdotUnits = {
     Unit::kDegPerS, Unit::kDegPerS, Unit::kDegPerS, Unit::kDegPerS};
 
 template <class V>
+void visit(V& v, RecordedStart& s) {
+  v.field("file", s.file, "a walk's HDF5 file (biped simulate -o or a sweep point's run file), from the working directory");
+  v.field("toe_off", s.toe_off, Range::at_least(1), "the toe-off whose state starts the walk (1: the file's first swing)");
+}
+
+template <class V>
 void visit(V& v, InitialState& s) {
   v.choice("posture", s.posture,
            Choices<Posture>{{"standing", Posture::kStanding,
                              "upright, every joint at its neutral angle, both feet flat"},
                             {"walking", Posture::kWalking,
-                             "the start of a swing phase, moving forward (initial_state.walking)"}},
+                             "the start of a swing phase, moving forward (initial_state.walking)"},
+                            {"recorded", Posture::kRecorded,
+                             "the state at a toe-off of a recorded walk (initial_state.recorded; qdmc and none)"}},
            "initial posture");
   v.section("walking", s.walking, "the walking start (posture: walking)");
+  v.section("recorded", s.recorded, "the recorded start (posture: recorded)");
   v.field("drop_height", s.drop_height_m, Unit::kM, Range::non_negative(2),
           "soles this high above the floor at the start");
   v.optional_field("q", s.has_q, s.q, kQUnits, Range::any(),

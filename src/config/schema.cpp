@@ -85,6 +85,15 @@ std::string format_number(double x, Unit u) {
 std::string format_int(int x) { return fmt::format("{}", x); }
 std::string format_bool(bool b) { return b ? "true" : "false"; }
 
+std::string format_text(const std::string& s) {
+  std::string r = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') r += '\\';
+    r += c;
+  }
+  return r + "\"";
+}
+
 std::string format_list(const std::vector<std::string>& items) {
   std::string s = "[";
   for (std::size_t i = 0; i < items.size(); ++i) {
@@ -111,6 +120,7 @@ std::string expected_number(Unit u, const Range& r) { return with_unit(with_rang
 std::string expected_integer(const Range& r) { return with_range("an integer", r); }
 
 std::string expected_bool() { return "true or false"; }
+std::string expected_text() { return "text"; }
 
 std::string units_of_list(std::size_t n, const Unit* units) {
   // Runs of equal units: "m" when all agree, else "2 × m, 7 × deg".

@@ -81,6 +81,7 @@ using Choices = std::vector<Choice<E>>;
 std::string format_number(double struct_value, Unit u);
 std::string format_int(int x);
 std::string format_bool(bool b);
+std::string format_text(const std::string& s);  // a double-quoted YAML scalar
 // "[a, b, c]" from already formatted items.
 std::string format_list(const std::vector<std::string>& items);
 
@@ -88,6 +89,7 @@ std::string format_list(const std::vector<std::string>& items);
 std::string expected_number(Unit u, const Range& r);            // "a number ≥ 0 (N m/rad)"
 std::string expected_integer(const Range& r);                   // "an integer ≥ 1"
 std::string expected_bool();                                    // "true or false"
+std::string expected_text();                                    // "text"
 std::string expected_list(std::size_t n, const Unit* units, const Range& r);  // "a list of 2 numbers (m)"
 std::string expected_interval(Unit u, const Range& r);          // "a list [min, max] with min < max, ..."
 std::string expected_choice(const std::vector<std::string>& names);  // "one of: none, qdmc"

@@ -523,6 +523,13 @@ void YamlReader::field(const char* key, bool& x, const char*) {
   x = y;
 }
 
+void YamlReader::field(const char* key, std::string& x, const char*) {
+  const Entry* e = take(key);
+  if (!e) return;
+  if (!e->value.IsScalar()) fail_value(path_of(key), *e, expected_text());
+  x = e->value.Scalar();
+}
+
 void YamlReader::field(const char* key, model::Vec2d& p, Unit u, Range r, const char*) {
   double xy[2] = {p.x, p.y};
   const Unit units[2] = {u, u};

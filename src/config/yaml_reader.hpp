@@ -75,6 +75,7 @@ class YamlReader {
   void field(const char* key, double& x, Unit u, Range r, const char* doc);
   void field(const char* key, int& x, Range r, const char* doc);
   void field(const char* key, bool& x, const char* doc);
+  void field(const char* key, std::string& x, const char* doc);  // text (a path, a name)
   void field(const char* key, model::Vec2d& p, Unit u, Range r, const char* doc);
   template <std::size_t N>
   void field(const char* key, std::array<double, N>& xs, const std::array<Unit, N>& units, Range r,

@@ -36,6 +36,10 @@ void YamlWriter::field(const char* key, bool& x, const char* doc) {
   put(key, format_bool(x), doc, "", expected_bool());
 }
 
+void YamlWriter::field(const char* key, std::string& x, const char* doc) {
+  put(key, format_text(x), doc, "", expected_text());
+}
+
 void YamlWriter::field(const char* key, model::Vec2d& p, Unit u, Range r, const char* doc) {
   const double xy[2] = {p.x, p.y};
   const Unit units[2] = {u, u};

@@ -72,8 +72,23 @@ std::string fall_check(const model::Model& m, const plant::PlantState& s, const 
 
 }  // namespace
 
+StartState start_state(const model::Model& m, const WalkingStart& w) {
+  model::VecQd q0, qd0;
+  walking_start_state(m, w, q0, qd0);
+  StartState s;
+  s.state = plant::make_state(m, q0, qd0);
+  s.stance_side = w.stance_side;
+  return s;
+}
+
 WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpec& ctrl,
                 const plant::IntegratorSettings& plant_settings, const WalkingStart& start,
+                const WalkSettings& settings) {
+  return walk(m, gait, ctrl, plant_settings, start_state(m, start), settings);
+}
+
+WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpec& ctrl,
+                const plant::IntegratorSettings& plant_settings, const StartState& start,
                 const WalkSettings& settings) {
   using clock = std::chrono::steady_clock;
   const double cpu0 = thread_cpu_seconds();
@@ -82,10 +97,8 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   BipedPlant bp(m, ctrl.prediction);
   ControlStep controller(bp, ctrl);
 
-  model::VecQd q0, qd0;
-  walking_start_state(m, start, q0, qd0);
   BipedState st;
-  st.s = plant::make_state(m, q0, qd0);
+  st.s = start.state;
 
   const double dt = ctrl.sample_time_s;
   auto samples_of = [dt](double t_s) { return std::max(1, static_cast<int>(std::lround(t_s / dt))); };  // ≥ 1
@@ -111,6 +124,16 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   double speed_ref = 0.0;
   int right_contacts = 0;
   Eigen::VectorXd u = Eigen::VectorXd::Zero(bp.num_inputs());
+  const auto& act = bp.actuated_joints();
+  for (std::size_t i = 0; i < act.size(); ++i) u[static_cast<int>(i)] = start.u_Nm[static_cast<std::size_t>(act[i])];
+  // torques that restart from zero in a new swing instead of being held as u(k-1)
+  auto relax_at_toe_off = [&] {
+    for (std::size_t i = 0; i < act.size(); ++i)
+      if ((ctrl.relax_swing_leg_at_toe_off && act[i] / 3 == swing) ||
+          (ctrl.relax_stance_ankle_at_toe_off && act[i] == model::joint_of(stance, 2)))
+        u[static_cast<int>(i)] = 0.0;
+  };
+  relax_at_toe_off();
   model::PlantInput in = bp.plant_input(u);
 
   auto stance_flags = [&]() {
@@ -462,12 +485,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
           res.steps.back().complete = true;
         }
         if (!begin_swing()) break;
-        // torques that restart from zero in the new swing instead of being held as u(k-1)
-        const auto& act = bp.actuated_joints();
-        for (std::size_t i = 0; i < act.size(); ++i)
-          if ((ctrl.relax_swing_leg_at_toe_off && act[i] / 3 == swing) ||
-              (ctrl.relax_stance_ankle_at_toe_off && act[i] == model::joint_of(stance, 2)))
-            u[static_cast<int>(i)] = 0.0;
+        relax_at_toe_off();
       }
     }
     const std::string fell = fall_check(m, st.s, settings);

@@ -84,6 +84,28 @@ struct WalkSettings {
   double fall_trunk_angle_rad = 60.0 * M_PI / 180.0;
 };
 
+// Where a walk begins: the plant's whole state (q, q̇, contact modes and stick anchors) at
+// the start of a swing phase of the leg opposite `stance_side`, and the active joint
+// torques held from the sample before (u(k−1), which Eq. 11b's move suppression is measured
+// from; per joint, model::kJointNames order; passive joints' entries are ignored). The
+// toe-off resets of ControllerSpec (relax_swing_leg_at_toe_off, relax_stance_ankle_at_toe_off)
+// apply to them as at every toe-off. From the walking posture (initial_posture.hpp) the
+// torques are zero; from a recorded walk (store/walk_start.hpp) they are that walk's.
+struct StartState {
+  plant::PlantState state;
+  int stance_side = model::kRight;
+  std::array<double, model::kNumJoints> u_Nm{};
+};
+
+// The walking posture's start: walking_start_state, its contact modes from the geometry
+// (plant::make_state), zero torques.
+StartState start_state(const model::Model& m, const WalkingStart& w);
+
+WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpec& ctrl,
+                const plant::IntegratorSettings& plant_settings, const StartState& start,
+                const WalkSettings& settings = {});
+
+// The same from the walking posture: walk(m, ..., start_state(m, start), settings).
 WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpec& ctrl,
                 const plant::IntegratorSettings& plant_settings, const WalkingStart& start,
                 const WalkSettings& settings = {});

@@ -19,6 +19,7 @@
 #include "gait/summary.hpp"
 #include "gait/walker.hpp"
 #include "store/metadata.hpp"
+#include "store/walk_start.hpp"
 #include "sweep/journal.hpp"
 #include "sweep/progress.hpp"
 
@@ -137,7 +138,7 @@ PointResult run_point(const config::RunConfig& c, const std::string& trajectory_
     // the walk exactly as `biped simulate` runs it (app/simulate_walk.cpp)
     gait::WalkSettings ws;
     ws.record_rate_hz = std::max(1000.0, c.simulation.record_rate_Hz);
-    const gait::WalkResult w = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+    const gait::WalkResult w = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, store::walk_start_of(c), ws);
     const gait::GaitSummary s = gait::summarize(c.model, w);
     r = store::point_result(w, s);
     if (r.status != PointStatus::kWalked) {

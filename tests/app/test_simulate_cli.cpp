@@ -257,6 +257,27 @@ TEST(SimulateCli, BadConfigExitsTwoNamingTheKey) {
   EXPECT_NE(m.err.find("does_not_exist.yaml"), std::string::npos) << m.err;
 }
 
+// A recorded start that cannot be read is bad input (exit 2, before any output is made),
+// with the key and the file; a value that is not text is refused with its place.
+TEST(SimulateCli, RecordedStartThatCannotBeReadExitsTwo) {
+  TempH5 out;
+  const std::string missing = temp_base() + "_missing.h5";
+  for (const char* cfg : {"basic_gait.yaml", "passive_drop.yaml"}) {  // walk, and passive run
+    const Result r = run_biped("simulate " + quote(config(cfg)) + " -o " + quote(out.path) +
+                               " --set initial_state.posture=recorded --set initial_state.recorded.file=" +
+                               quote(missing));
+    EXPECT_EQ(r.rc, 2) << cfg << ": " << r.err;
+    EXPECT_NE(r.err.find("initial_state.recorded"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(missing), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out.path)) << cfg;
+  }
+  const Result t = run_biped("simulate " + quote(config("basic_gait.yaml")) + " -o " + quote(out.path) +
+                             " --set 'initial_state.recorded.file=[1, 2]'");
+  EXPECT_EQ(t.rc, 2) << t.err;
+  EXPECT_NE(t.err.find("initial_state.recorded.file"), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("expected text"), std::string::npos) << t.err;
+}
+
 TEST(SimulateCli, UnwritableOutputExitsTwoNamingThePath) {
   const std::string path = "/nonexistent_biped_dir/sub/run.h5";
   const Result r = run_biped("simulate " + quote(config("passive_drop.yaml")) + " -o " + quote(path));

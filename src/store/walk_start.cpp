@@ -1,0 +1,113 @@
+#include "store/walk_start.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "plant/plant.hpp"
+#include "store/hdf5.hpp"
+
+namespace biped::store {
+
+namespace {
+
+// Row `i` of an N×n array as doubles.
+template <typename T, std::size_t n>
+std::array<double, n> row(const Array<T>& a, std::size_t i, const std::string& what, const std::string& where) {
+  if (a.shape.size() < 2 || a.size() < (i + 1) * n)
+    throw StoreError(fmt::format("store: '{}': {} has shape of rank {} and {} values; expected {} per sample", where,
+                                 what, a.shape.size(), a.size(), n));
+  std::array<double, n> r{};
+  for (std::size_t j = 0; j < n; ++j) r[j] = static_cast<double>(a.data[i * n + j]);
+  return r;
+}
+
+}  // namespace
+
+gait::StartState read_walk_start(const std::string& path, int toe_off, const model::Model& m) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw StoreError(fmt::format("store: '{}' is not a file (relative paths are from the working directory)", path));
+  File f(path, FileMode::kReadOnly);
+  const std::string group = f.exists("/runs/0/steps") ? "/runs/0" : f.exists("/run/steps") ? "/run" : "";
+  if (group.empty())
+    throw StoreError(fmt::format("store: '{}' holds no walk (no /runs/0/steps or /run/steps): "
+                                 "a recorded start needs a file of `biped simulate` with controller qdmc "
+                                 "or a sweep point's run file",
+                                 path));
+  const Group g = f.open_group(group);
+  const std::string where = path + ":" + group;
+  const auto t_toe = g.read_array<double>("steps/t_toe_off").data;
+  const auto swing_side = g.read_array<double>("steps/swing_side").data;
+  if (toe_off < 1 || static_cast<std::size_t>(toe_off) > t_toe.size())
+    throw StoreError(fmt::format("store: '{}' has {} toe-offs; toe-off {} was asked (expected 1 to {})", where,
+                                 t_toe.size(), toe_off, t_toe.size()));
+  const std::size_t k = static_cast<std::size_t>(toe_off - 1);
+  const double t = t_toe[k];
+
+  const auto time = g.read_array<double>("time").data;
+  std::size_t i = time.size();
+  for (std::size_t j = 0; j < time.size(); ++j)
+    if (std::fabs(time[j] - t) <= 1e-9) i = j;  // the last sample at that time
+  if (i == time.size())
+    throw StoreError(fmt::format("store: '{}': no recorded sample at toe-off {} (t = {:.6f} s)", where, toe_off, t));
+
+  const auto q = row<double, model::kNq>(g.read_array<double>("q"), i, "q", where);
+  const auto qd = row<double, model::kNq>(g.read_array<double>("qd"), i, "qd", where);
+  const auto u = row<double, model::kNumJoints>(g.read_array<double>("u"), i, "u", where);
+  const auto mode = row<std::uint8_t, model::kNumContacts>(g.read_array<std::uint8_t>("contact_mode"), i,
+                                                           "contact_mode", where);
+  const auto grf = row<double, 2 * model::kNumContacts>(g.read_array<double>("grf"), i, "grf", where);
+
+  gait::StartState s;
+  model::VecQd qv, qdv;
+  for (int j = 0; j < model::kNq; ++j) {
+    qv[j] = q[static_cast<std::size_t>(j)];
+    qdv[j] = qd[static_cast<std::size_t>(j)];
+  }
+  s.state = plant::make_state(m, qv, qdv, 0.0);
+  const double tx = m.ground.tx(), ty = m.ground.ty();
+  for (int c = 0; c < model::kNumContacts; ++c) {
+    const std::uint8_t v = mode[static_cast<std::size_t>(c)];
+    if (v > static_cast<std::uint8_t>(model::ContactMode::kSlideBackward))
+      throw StoreError(fmt::format("store: '{}': contact_mode {} of point {} at toe-off {}", where, v, c, toe_off));
+    s.state.contact.mode[c] = static_cast<model::ContactMode>(v);
+    const Eigen::Vector2d p = model::contact_point_position(m, qv, c);
+    s.state.contact.anchor_x[c] = p.x();
+    s.state.contact.anchor_y[c] = p.y();
+  }
+  // the stick anchors from the recorded tangential forces (A2)
+  const model::PlantInput none{};
+  auto terms = plant::evaluate_terms(m, s.state, none);
+  for (int c = 0; c < model::kNumContacts; ++c) {
+    if (s.state.contact.mode[c] != model::ContactMode::kStick) continue;
+    const double ft_rec = grf[2 * c] * tx + grf[2 * c + 1] * ty;
+    const double shift = (ft_rec - terms.contact[c].tangential) / m.contact.stiffness_x_N_per_m;
+    s.state.contact.anchor_x[c] += tx * shift;
+    s.state.contact.anchor_y[c] += ty * shift;
+  }
+  terms = plant::evaluate_terms(m, s.state, none);
+  for (int c = 0; c < model::kNumContacts; ++c) {
+    const bool on = s.state.contact.mode[c] != model::ContactMode::kAir;
+    const double fx = on ? terms.contact[c].fx : 0.0, fy = on ? terms.contact[c].fy : 0.0;
+    const double rx = grf[2 * c], ry = grf[2 * c + 1];
+    const double tol = 1e-6 + 1e-9 * std::hypot(rx, ry);
+    if (!(std::fabs(fx - rx) <= tol && std::fabs(fy - ry) <= tol))
+      throw StoreError(fmt::format(
+          "store: '{}': at toe-off {} (t = {:.6f} s) contact point {} carried ({:.6g}, {:.6g}) N in the file but "
+          "({:.6g}, {:.6g}) N in this model: the file was written with another ground, contact model or body",
+          where, toe_off, t, model::kContactNames[c], rx, ry, fx, fy));
+  }
+  s.stance_side = 1 - static_cast<int>(swing_side[k]);
+  s.u_Nm = u;
+  return s;
+}
+
+gait::StartState walk_start_of(const config::RunConfig& c) {
+  if (c.initial.posture == config::Posture::kRecorded)
+    return read_walk_start(c.initial.recorded.file, c.initial.recorded.toe_off, c.model);
+  return gait::start_state(c.model, c.initial.walking);
+}
+
+}  // namespace biped::store

@@ -1,0 +1,160 @@
+// A walk that starts where a recorded walk was (store/walk_start.hpp,
+// initial_state.posture: recorded). The independent reference is the recorded walk itself:
+// its state at a toe-off, restored (q, q̇, contact modes, stick anchors from the recorded
+// ground reaction forces, u(k−1)) and walked on with the same config, must retrace the
+// original's next step — the same heel-contact time and step length to rounding (measured
+// 1e-7 s and 1e-7 m) — until the closed loop's chaos lets them part (README "Walking": one
+// walk is one sample). A state that does not fit the model is refused, not walked.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../common/temp_dir.hpp"
+#include "config/run_config.hpp"
+#include "gait/summary.hpp"
+#include "gait/walker.hpp"
+#include "plant/plant.hpp"
+#include "store/hdf5.hpp"
+#include "store/trajectory.hpp"
+#include "store/walk.hpp"
+#include "store/walk_start.hpp"
+
+using namespace biped;
+
+namespace {
+
+config::RunConfig basic_config() {
+  return config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
+}
+
+// The basic gait's first 2.5 s (toe-offs at 0, 0.69, 1.395 and 2.16 s), written as
+// `biped simulate` writes it.
+struct Recorded {
+  biped::testing::TempDir dir;
+  std::string path = dir.file("walk.h5");
+  gait::WalkResult walk;
+  Recorded() {
+    const config::RunConfig c = basic_config();
+    gait::WalkSettings ws;
+    ws.max_duration_s = 2.5;
+    walk = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+    store::File f(path, store::FileMode::kCreateTruncate);
+    store::Group run = f.create_group("runs/0");
+    store::write_walk(run, walk, gait::summarize(c.model, walk));
+  }
+};
+
+const Recorded& recorded() {
+  static const Recorded r;
+  return r;
+}
+
+std::size_t sample_at(const plant::Trajectory& tr, double t) {
+  std::size_t i = 0;
+  while (i + 1 < tr.time_s.size() && tr.time_s[i] < t - 1e-9) ++i;
+  return i;
+}
+
+}  // namespace
+
+// The restored state is the recorded sample's, and the contact forces it gives are the
+// recorded ones (the anchors are what makes the horizontal ones agree).
+TEST(WalkStart, RestoresTheRecordedStateAtTheToeOff) {
+  const Recorded& rec = recorded();
+  ASSERT_GE(rec.walk.steps.size(), 3u) << rec.walk.status << ": " << rec.walk.message;
+  const config::RunConfig c = basic_config();
+  const gait::StepRecord& step = rec.walk.steps[2];
+  const gait::StartState s = store::read_walk_start(rec.path, 3, c.model);
+  EXPECT_EQ(s.stance_side, 1 - step.swing_side);
+  EXPECT_EQ(s.state.t_s, 0.0);
+  const plant::Trajectory& tr = rec.walk.trajectory;
+  const std::size_t i = sample_at(tr, step.t_toe_off_s);
+  ASSERT_NEAR(tr.time_s[i], step.t_toe_off_s, 1e-9);
+  for (int j = 0; j < model::kNq; ++j) {
+    EXPECT_EQ(s.state.x[j], tr.q[i][static_cast<std::size_t>(j)]) << j;
+    EXPECT_EQ(s.state.x[model::kNq + j], tr.qd[i][static_cast<std::size_t>(j)]) << j;
+  }
+  for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(s.u_Nm[static_cast<std::size_t>(j)], tr.u_Nm[i][static_cast<std::size_t>(j)]);
+  int sticking = 0;
+  const auto terms = plant::evaluate_terms(c.model, s.state, model::PlantInput{});
+  for (int p = 0; p < model::kNumContacts; ++p) {
+    EXPECT_EQ(static_cast<int>(s.state.contact.mode[p]), tr.contact_mode[i][static_cast<std::size_t>(p)]) << p;
+    if (s.state.contact.mode[p] == model::ContactMode::kAir) continue;
+    sticking += s.state.contact.mode[p] == model::ContactMode::kStick;
+    EXPECT_NEAR(terms.contact[p].fx, tr.grf_N[i][2 * static_cast<std::size_t>(p)], 1e-6) << p;
+    EXPECT_NEAR(terms.contact[p].fy, tr.grf_N[i][2 * static_cast<std::size_t>(p) + 1], 1e-6) << p;
+  }
+  EXPECT_GE(sticking, 1);  // the stance foot: its anchors were restored, not reset
+}
+
+// Walked on from toe-off 3 with the same config, the walk retraces the original's step 3:
+// heel contact after the same time, the same step length, the same posture half-way.
+TEST(WalkStart, ContinuationRetracesTheRecordedStep) {
+  const Recorded& rec = recorded();
+  ASSERT_GE(rec.walk.steps.size(), 3u);
+  const gait::StepRecord& orig = rec.walk.steps[2];
+  ASSERT_GT(orig.t_heel_contact_s, 0.0);
+  const config::RunConfig c = basic_config();
+  gait::WalkSettings ws;
+  ws.max_duration_s = 0.9;
+  const gait::WalkResult w = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator,
+                                        store::read_walk_start(rec.path, 3, c.model), ws);
+  ASSERT_GE(w.steps.size(), 1u) << w.status << ": " << w.message;
+  const gait::StepRecord& s = w.steps.front();
+  EXPECT_EQ(s.swing_side, orig.swing_side);
+  EXPECT_NEAR(s.planned_step_time_s, orig.planned_step_time_s, 1e-9);
+  EXPECT_NEAR(s.t_heel_contact_s, orig.t_heel_contact_s - orig.t_toe_off_s, 1e-5);
+  EXPECT_NEAR(s.step_length_m, orig.step_length_m, 1e-5);
+  const double mid = 0.5 * (orig.t_heel_contact_s - orig.t_toe_off_s);
+  const auto& a = rec.walk.trajectory.q[sample_at(rec.walk.trajectory, orig.t_toe_off_s + mid)];
+  const auto& b = w.trajectory.q[sample_at(w.trajectory, mid)];
+  for (std::size_t j = 0; j < a.size(); ++j) EXPECT_NEAR(a[j], b[j], 1e-6) << j;
+}
+
+// What cannot be started from is refused with the file and the reason.
+TEST(WalkStart, RefusesWhatDoesNotFit) {
+  const Recorded& rec = recorded();
+  const config::RunConfig c = basic_config();
+  const auto message = [&](const std::string& path, int k, const model::Model& m) -> std::string {
+    try {
+      store::read_walk_start(path, k, m);
+    } catch (const store::StoreError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string few = message(rec.path, 99, c.model);
+  EXPECT_NE(few.find("toe-off 99 was asked (expected 1 to 4)"), std::string::npos) << few;
+  EXPECT_NE(few.find(rec.path), std::string::npos) << few;
+
+  model::Model slope = c.model;  // the file's level-ground state stands in or above a slope
+  slope.ground.slope = 0.1;
+  const std::string ground = message(rec.path, 3, slope);
+  EXPECT_NE(ground.find("another ground, contact model or body"), std::string::npos) << ground;
+
+  biped::testing::TempDir d;
+  {
+    store::File f(d.file("passive.h5"), store::FileMode::kCreateTruncate);
+    store::Group run = f.create_group("runs/0");
+    store::write_trajectory(run, rec.walk.trajectory);  // a trajectory, but no steps
+  }
+  const std::string none = message(d.file("passive.h5"), 1, c.model);
+  EXPECT_NE(none.find("holds no walk"), std::string::npos) << none;
+  EXPECT_NE(message(d.file("missing.h5"), 1, c.model), "");
+}
+
+// The config names the start; walk_start_of reads it, or builds the walking posture's.
+TEST(WalkStart, ConfigSelectsTheStart) {
+  const Recorded& rec = recorded();
+  const config::RunConfig walking = basic_config();
+  const gait::StartState w = store::walk_start_of(walking);
+  EXPECT_EQ(w.stance_side, walking.initial.walking.stance_side);
+  for (double u : w.u_Nm) EXPECT_EQ(u, 0.0);
+  const config::RunConfig c = config::load_run_config(
+      std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml",
+      {"initial_state.posture=recorded", "initial_state.recorded.file=" + rec.path, "initial_state.recorded.toe_off=2"});
+  EXPECT_EQ(c.initial.recorded.file, rec.path);
+  const gait::StartState r = store::walk_start_of(c);
+  EXPECT_EQ(r.stance_side, 1 - rec.walk.steps[1].swing_side);
+  EXPECT_NE(c.resolved_yaml.find("file: \"" + rec.path + "\""), std::string::npos);
+}
