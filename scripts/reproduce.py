@@ -3,7 +3,7 @@
 the paper.
 
 Usage: /usr/bin/python3 scripts/reproduce.py [--biped PATH] [--out DIR] [--only NAME,...]
-                                             [--quick] [--set KEY=VALUE ...] [--no-plots]
+                                             [--quick] [--set KEY=VALUE ...] [--no-plots] [--no-settled]
 
 For every experiment (EXPERIMENTS below: the basic gait and configs/<name>.yaml of Sects. 3.2
 and 3.3) it runs
@@ -14,7 +14,10 @@ reads the JSON summary it prints and the HDF5 file it writes, draws the run with
 scripts/plot_gait.py into DIR/<name>_*.png, and writes DIR/reproduction.md: one table
 (experiment, quantity, paper, biped, difference, status), the peak active torques of the basic
 gait beside the paper's (Sect. 3.2.1), the outcome of every run with its message, the figures
-drawn, and the wall time of the whole reproduction.
+drawn, and the wall time of the whole reproduction. Then every level-ground experiment once
+more from the basic gait's walk at its toe-offs 10 and 11 (SETTLED_TOE_OFFS; --set
+initial_state.posture=recorded ...; DIR/<name>_from_basic_<k>.h5) and a table of what those
+walks did (--no-settled: not).
 
 Status of a quantity:
   reproduced (within 10 %)   the run walked all its cycles and the measured value is within
@@ -74,23 +77,23 @@ EXPERIMENTS = [
                     Q("positive work per cycle", "work_positive", 216.0, "J"),
                     Q("negative work per cycle", "work_negative", -164.0, "J"),
                     Q("cyclic gait", "cyclic", "yes")]},
-    {"name": "torque_limits_60", "section": "3.2.1", "title": "|u| < 60 N m",
+    {"name": "torque_limits_60", "settled": True, "section": "3.2.1", "title": "|u| < 60 N m",
      "quantities": [Q("push-off speed V_TO", "push_off_speed", 1.18, "m/s"),
                     Q("walking speed", "mean_speed", 1.14, "m/s"),
                     Q("step length S", "step_length", 0.70, "m"),
                     Q("cyclic gait", "cyclic", "yes")]},
-    {"name": "passive_ankle", "section": "3.2.2", "title": "passive left ankle (K 173, D 0.88)",
+    {"name": "passive_ankle", "settled": True, "section": "3.2.2", "title": "passive left ankle (K 173, D 0.88)",
      "quantities": [Q("walking speed", "mean_speed", 1.13, "m/s"),
                     Q("step length S", "step_length", 0.78, "m"),
                     Q("step time T right", "step_time_right", 0.50, "s"),
                     Q("step time T left", "step_time_left", 0.55, "s")]},
-    {"name": "passive_knee_ankle", "section": "3.2.3",
+    {"name": "passive_knee_ankle", "settled": True, "section": "3.2.3",
      "title": "passive left knee (locked in stance) and ankle, V_TO 1.1 / 1.0 m/s",
      "quantities": [Q("walking speed", "mean_speed", 1.03, "m/s"),
                     Q("step length S right", "step_length_right", 0.56, "m"),
                     Q("step length S left", "step_length_left", 0.67, "m"),
                     Q("step time T", "step_time", 0.38, "s")]},
-    {"name": "passive_ankle_T_V", "section": "3.2.2",
+    {"name": "passive_ankle_T_V", "settled": True, "section": "3.2.2",
      "title": "passive left ankle, T 0.42 s and V_TO 1.25 m/s commanded",
      "quantities": [Q("step times right/left", "symmetric_T", "symmetric"),
                     Q("step lengths right/left", "asymmetric_S", "asymmetric")]},
@@ -105,7 +108,7 @@ EXPERIMENTS = [
                     Q("E_m", "E_m", 6.5, "J/(kg m)")]},
     {"name": "uphill_r02_upright", "section": "3.3.1", "title": "slope r 0.2, trunk upright",
      "quantities": [Q("outcome", "falls_backwards", "falls backwards")]},
-    {"name": "asymmetric", "section": "3.3.2", "title": "asymmetric steps (Fig. 14)",
+    {"name": "asymmetric", "settled": True, "section": "3.3.2", "title": "asymmetric steps (Fig. 14)",
      "quantities": [Q("step length S left", "step_length_left", 0.89, "m"),
                     Q("step length S right", "step_length_right", 0.58, "m"),
                     Q("step time T left", "step_time_left", 0.42, "s"),
@@ -121,6 +124,13 @@ EXPERIMENTS = [
 FLIGHT_NEGLIGIBLE_S = walk_robustness.FLIGHT_S  # 0.05 s, the robustness script's threshold
 for _e in EXPERIMENTS:
     _e["quantities"].append(Q("walking (no flight phase)", "no_flight", "yes"))
+
+# The level-ground experiments ("settled": True) run a second time from the basic gait's own
+# walk (initial_state.posture: recorded, DIR/basic_gait.h5) at these toe-offs, one per stance
+# leg, after its first steps' transient: whether an experiment's fall comes from its start or
+# from its own setting. --quick walks one cycle, so there the second and third toe-offs.
+SETTLED_TOE_OFFS = (10, 11)
+SETTLED_TOE_OFFS_QUICK = (2, 3)
 
 # Sect. 3.2.1: peak active torques of the basic gait without the 60 N m limit, N m, in the
 # paper's sign convention (Figs. 9-11: hip flexion negative, knee flexion and ankle plantar
@@ -464,13 +474,13 @@ def report(results, peaks, wall_s, meta):
 
 # ---- running -------------------------------------------------------------------------------
 
-def run_experiment(exp, args):
+def run_experiment(exp, args, extra_sets=(), stem=None, plots=True):
     config = os.path.join(ROOT, "configs", exp["name"] + ".yaml")
-    out_h5 = os.path.join(args.out, exp["name"] + ".h5")
+    out_h5 = os.path.join(args.out, (stem or exp["name"]) + ".h5")
     if not os.path.isfile(config):
         return None, f"no config {os.path.relpath(config, ROOT)}"
     cmd = [args.biped, "simulate", config, "--json", "-o", out_h5]
-    sets = list(args.set or [])
+    sets = list(args.set or []) + list(extra_sets)
     if args.quick:
         sets.append("gait.cycles=1")
     for s in sets:
@@ -490,7 +500,7 @@ def run_experiment(exp, args):
     if "falls_backwards" in [q["key"] for q in exp["quantities"]]:
         run["_falls_backwards"] = falls_backwards(out_h5)
     run["_figures"] = []
-    if not args.no_plots and not args.quick:
+    if plots and not args.no_plots and not args.quick:
         pp = subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_gait.py"), out_h5, "--out", args.out],
                             cwd=ROOT, capture_output=True, text=True)
         if pp.returncode == 0:
@@ -500,6 +510,57 @@ def run_experiment(exp, args):
         else:
             print(f"reproduce.py: plot_gait.py {out_h5} failed: {short(pp.stderr.strip(), 200)}", file=sys.stderr)
     return run, None
+
+
+def run_settled(exp, args, basic_h5, toe_off):
+    """The experiment from the basic gait's walk at one toe-off (DIR/<name>_from_basic_<k>.h5)."""
+    sets = ["initial_state.posture=recorded", f"initial_state.recorded.file={basic_h5}",
+            f"initial_state.recorded.toe_off={toe_off}"]
+    return run_experiment(exp, args, sets, stem=f"{exp['name']}_from_basic_{toe_off}", plots=False)
+
+
+def toe_off_times(h5path):
+    """{k: (t, stance side)} of the walk's toe-offs, k from 1."""
+    with h5py.File(h5path, "r") as f:
+        t = f["runs/0/steps/t_toe_off"][()]
+        sw = f["runs/0/steps/swing_side"][()]
+    return {i + 1: (float(t[i]), "left" if sw[i] == 0 else "right") for i in range(len(t))}
+
+
+def settled_row(exp, toe_off, when, run, err):
+    """One row of the settled table: what the walk from the basic gait's toe-off did."""
+    start = f"{toe_off} (t = {when[0]:.2f} s, {when[1]} stance)" if when else str(toe_off)
+    if run is None:
+        return (f"{exp['section']} {exp['name']}", start, f"not run: {err}", "—", "—", "—", "—")
+    m = step_means(run)
+    n = len(landed_steps(run))
+    pair = lambda a, b, u: ("—" if a is None and b is None else
+                            f"{'—' if a is None else f'{a:.3f}'} / {'—' if b is None else f'{b:.3f}'} {u}")
+    if run["status"] == "walked":
+        outcome = f"walked {run.get('cycles', 0)} cycles ({n} steps)"
+    else:
+        outcome = f"{run['status']} at t = {run['t_end']:.2f} s after {n} step{'s' if n != 1 else ''} ({reason(run.get('message', ''))})"
+    fl = run.get("flights_detail") or []
+    longest = max((f["duration"] for f in fl), default=0.0)
+    # the push-offs of this walk: the V_TO of every swing start after the first (its own start)
+    pushes = [x["push_off_speed"] for x in run.get("steps_detail", [])[1:] if number(x.get("push_off_speed"))]
+    return (f"{exp['section']} {exp['name']}", start, outcome, pair(m["S_right"], m["S_left"], "m"),
+            pair(m["T_right"], m["T_left"], "s"), f"{np.mean(pushes):.3f} m/s" if pushes else "—",
+            f"{longest:.3f} s" if fl else "none")
+
+
+def settled_section(rows, toe_offs):
+    out = ["## From the basic gait's settled walk", "",
+           "Each level-ground experiment again, started from the basic gait's own walk "
+           "(`initial_state.posture: recorded`, `basic_gait.h5` of this report) at its toe-offs "
+           f"{' and '.join(str(k) for k in toe_offs)}, one per stance leg, after its first steps' transient: the "
+           "state, contacts and torques of that instant, then the experiment's own settings (limits, passive "
+           "joints, commands). The slopes are not among them: a level-ground state does not fit their ground. "
+           "S and T: means of the landed steps (right / left swing); V_TO: mean of the push-offs after the "
+           "start.", "",
+           md_table(("experiment", "from toe-off", "outcome", "S right / left", "T right / left", "V_TO",
+                     "longest flight"), rows), ""]
+    return out
 
 
 def main(argv):
@@ -512,6 +573,8 @@ def main(argv):
     ap.add_argument("--quick", action="store_true", help="one gait cycle per walk, no plots (tests)")
     ap.add_argument("--set", action="append", help="KEY=VALUE passed to every biped simulate")
     ap.add_argument("--no-plots", action="store_true", help="do not call plot_gait.py")
+    ap.add_argument("--no-settled", action="store_true",
+                    help="do not run the level-ground experiments again from the basic gait's walk")
     args = ap.parse_args(argv)
     names = [e["name"] for e in EXPERIMENTS]
     chosen = EXPERIMENTS
@@ -542,6 +605,24 @@ def main(argv):
             print(f"reproduce: {exp['name']}: {run['status']} at t = {run['t_end']:.2f} s ({run['_wall_s']:.1f} s)",
                   file=sys.stderr)
         results.append((exp, run, err))
+    settled = None
+    basic_h5 = os.path.join(args.out, "basic_gait.h5")
+    have_basic = any(e["name"] == "basic_gait" and r is not None for e, r, _ in results)
+    if not args.no_settled and have_basic and any(e.get("settled") for e in chosen):
+        toe_offs = SETTLED_TOE_OFFS_QUICK if args.quick else SETTLED_TOE_OFFS
+        times = toe_off_times(basic_h5)
+        settled = []
+        for exp in [e for e in chosen if e.get("settled")]:
+            for k in toe_offs:
+                print(f"reproduce: {exp['name']} from the basic gait's toe-off {k} ...", file=sys.stderr, flush=True)
+                if k not in times:
+                    run, err = None, f"the basic gait's walk has {len(times)} toe-offs"
+                else:
+                    run, err = run_settled(exp, args, basic_h5, k)
+                if run is None:
+                    failed = True
+                    print(f"reproduce: {exp['name']} from toe-off {k}: {err}", file=sys.stderr)
+                settled.append(settled_row(exp, k, times.get(k), run, err))
     peaks = None
     basic = next((r for e, r, _ in results if e["name"] == "basic_gait" and r is not None), None)
     if basic is not None:
@@ -558,6 +639,8 @@ def main(argv):
             "when": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
             "machine": f"{cpu}, {os.cpu_count()} CPUs", "version": version, "quick": args.quick}
     text = report(results, peaks, wall, meta)
+    if settled is not None:
+        text = text.rstrip("\n") + "\n\n" + "\n".join(settled_section(settled, toe_offs))
     path = os.path.join(args.out, "reproduction.md")
     with open(path + ".tmp", "w") as f:
         f.write(text)

@@ -159,6 +159,31 @@ class QuickRun(unittest.TestCase):
             self.assertIn("## Peak active torques", text)
             self.assertTrue(os.path.exists(os.path.join(d, "basic_gait.h5")))
 
+    def test_settled_start(self):
+        # the level-ground experiment again from the basic gait's walk, at its toe-offs 2 and 3
+        with tempfile.TemporaryDirectory() as d:
+            rc = R.main(["--biped", os.environ["BIPED_BINARY"], "--quick", "--only", "basic_gait,asymmetric",
+                         "--out", d])
+            self.assertEqual(rc, 0)
+            with open(os.path.join(d, "reproduction.md")) as f:
+                text = f.read()
+            self.assertIn("## From the basic gait's settled walk", text)
+            rows = [l for l in text.splitlines() if l.startswith("| 3.3.2 asymmetric | ") and "stance)" in l]
+            self.assertEqual(len(rows), 2, text)
+            self.assertIn("| 2 (t = 0.69 s, left stance) |", rows[0])
+            self.assertIn("| 3 (t = 1.39 s, right stance) |", rows[1])
+            for r in rows:
+                self.assertNotIn("not run", r)
+                self.assertEqual(r.count(" | "), 6, r)
+            for k in (2, 3):
+                with h5py.File(os.path.join(d, f"asymmetric_from_basic_{k}.h5"), "r") as f:
+                    cfg = f.attrs["config_yaml"]
+                    cfg = cfg.decode() if isinstance(cfg, bytes) else cfg
+                self.assertIn("posture: recorded", cfg)
+                self.assertIn(f"toe_off: {k}", cfg)
+        # without the basic gait there is nothing to start from: no section
+        self.assertEqual(R.settled_row(R.EXPERIMENTS[-1], 2, None, None, "x")[2], "not run: x")
+
 
 if __name__ == "__main__":
     unittest.main()
