@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <functional>
 
+#include "../common/sample_at.hpp"
 #include "config/run_config.hpp"
 #include "gait/summary.hpp"
 #include "gait/walker.hpp"
@@ -29,12 +30,7 @@ gait::WalkResult basic_walk(const std::function<void(config::RunConfig&)>& edit,
   edit(c);
   return walk_for(c, duration_s);
 }
-// The trajectory's recorded sample at or after t.
-std::size_t sample_at(const plant::Trajectory& tr, double t) {
-  std::size_t i = 0;
-  while (i + 1 < tr.time_s.size() && tr.time_s[i] < t - 1e-9) ++i;
-  return i;
-}
+using biped::testing::sample_at;
 }  // namespace
 
 // The first swing: S within 10 % of the commanded 0.75 m (measured 0.777 m), heel contact

@@ -143,15 +143,19 @@ class Statuses(unittest.TestCase):
                 self.assertEqual(line.count(" | "), 5, line)
 
 
+def quick_report(only, d):
+    """reproduce.py --quick --only ONLY into folder d: (exit code, reproduction.md's text)."""
+    rc = R.main(["--biped", os.environ["BIPED_BINARY"], "--quick", "--only", only, "--out", d])
+    with open(os.path.join(d, "reproduction.md")) as f:
+        return rc, f.read()
+
+
 @unittest.skipUnless(os.environ.get("BIPED_BINARY"), "BIPED_BINARY not set: no end-to-end run")
 class QuickRun(unittest.TestCase):
     def test_two_experiments(self):
         with tempfile.TemporaryDirectory() as d:
-            rc = R.main(["--biped", os.environ["BIPED_BINARY"], "--quick", "--only", "basic_gait,uphill_r02_upright",
-                         "--out", d])
+            rc, text = quick_report("basic_gait,uphill_r02_upright", d)
             self.assertEqual(rc, 0)
-            with open(os.path.join(d, "reproduction.md")) as f:
-                text = f.read()
             self.assertIn("**Quick mode**", text)
             for q in EXP["quantities"]:
                 self.assertIn(f"| 3.1 basic_gait | {q['label']} |", text)
@@ -162,11 +166,8 @@ class QuickRun(unittest.TestCase):
     def test_settled_start(self):
         # the level-ground experiment again from the basic gait's walk, at its toe-offs 2 and 3
         with tempfile.TemporaryDirectory() as d:
-            rc = R.main(["--biped", os.environ["BIPED_BINARY"], "--quick", "--only", "basic_gait,asymmetric",
-                         "--out", d])
+            rc, text = quick_report("basic_gait,asymmetric", d)
             self.assertEqual(rc, 0)
-            with open(os.path.join(d, "reproduction.md")) as f:
-                text = f.read()
             self.assertIn("## From the basic gait's settled walk", text)
             rows = [l for l in text.splitlines() if l.startswith("| 3.3.2 asymmetric | ") and "stance)" in l]
             self.assertEqual(len(rows), 2, text)

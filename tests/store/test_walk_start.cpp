@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "../common/temp_dir.hpp"
+#include "../common/sample_at.hpp"
 #include "config/run_config.hpp"
 #include "gait/summary.hpp"
 #include "gait/walker.hpp"
@@ -49,11 +50,7 @@ const Recorded& recorded() {
   return r;
 }
 
-std::size_t sample_at(const plant::Trajectory& tr, double t) {
-  std::size_t i = 0;
-  while (i + 1 < tr.time_s.size() && tr.time_s[i] < t - 1e-9) ++i;
-  return i;
-}
+using biped::testing::sample_at;
 
 }  // namespace
 
