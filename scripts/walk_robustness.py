@@ -3,9 +3,12 @@
 
     /usr/bin/python3 scripts/walk_robustness.py CONFIG [--set key=value ...] [--label NAME]
         [--speeds 1.15,1.2,1.25,1.3,1.35] [--angles 13,15,17] [--jobs 2] [--biped build/biped]
+        [--from WALK.h5 [--toe-offs 3-22]]
 
 Each start is `initial_state.walking.speed` x `initial_state.walking.stance_leg_angle` (the
-walking start's CoM speed and stance-leg angle, configs/defaults.yaml). For each walk it counts
+walking start's CoM speed and stance-leg angle, configs/defaults.yaml); with --from FILE.h5
+[--toe-offs 3-22] each start is instead that recorded walk's state at one of its toe-offs
+(initial_state.posture: recorded), i.e. the ensemble is of starts on the gait itself. For each walk it counts
 the *good steps*: the steps, from the first one on, that land (heel contact) with a step
 length within 10 % of the command, until the first that does not or the walk ends. A steady
 gait that is robust to its start gives `gait.cycles` x 2 good steps from every start; the
@@ -180,10 +183,38 @@ def median(v):
     return None if n == 0 else (v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2]))
 
 
-def walk(biped, config, sets, speed, angle, workdir):
-    out = os.path.join(workdir, f"walk_{speed}_{angle}.h5")
+def grid_start(speed, angle):
+    """A walking-posture start: (its fields in the row, its --set overrides, its name)."""
+    return ({"speed": speed, "stance_leg_angle": angle},
+            [f"initial_state.walking.speed={speed}", f"initial_state.walking.stance_leg_angle={angle}"],
+            f"speed {speed:.2f} angle {angle:4.1f}")
+
+
+def recorded_start(path, toe_off):
+    """A start from a recorded walk's toe-off (initial_state.posture: recorded)."""
+    return ({"toe_off": toe_off},
+            ["initial_state.posture=recorded", f"initial_state.recorded.file={path}",
+             f"initial_state.recorded.toe_off={toe_off}"],
+            f"toe-off {toe_off:3d}")
+
+
+def toe_off_list(text):
+    """'3-22' or '3,5,9' (or both, comma-separated) -> [3, ..., 22]."""
+    out = []
+    for part in text.split(","):
+        lo, _, hi = part.strip().partition("-")
+        a, b = int(lo), int(hi) if hi else int(lo)
+        if a < 1 or b < a:
+            raise ValueError(part)
+        out += range(a, b + 1)
+    return out
+
+
+def walk(biped, config, sets, start, workdir):
+    fields, start_sets, name = start
+    out = os.path.join(workdir, "walk_" + "_".join(str(v) for v in fields.values()) + ".h5")
     cmd = [biped, "simulate", config, "--json", "-o", out]
-    for s in sets + [f"initial_state.walking.speed={speed}", f"initial_state.walking.stance_leg_angle={angle}"]:
+    for s in sets + start_sets:
         cmd += ["--set", s]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode == 2:
@@ -192,7 +223,7 @@ def walk(biped, config, sets, speed, angle, workdir):
     try:
         d = json.loads(r.stdout)
     except json.JSONDecodeError:
-        sys.stderr.write(f"biped gave no JSON for speed {speed}, angle {angle}: {r.stderr}\n")
+        sys.stderr.write(f"biped gave no JSON for {name}: {r.stderr}\n")
         sys.exit(1)
     if os.path.exists(out):
         d["_swing_flight_knee"] = swing_flight_knee(d, out)
@@ -208,6 +239,9 @@ def main():
     ap.add_argument("--label", default="")
     ap.add_argument("--speeds", default="1.15,1.2,1.25,1.3,1.35")
     ap.add_argument("--angles", default="13,15,17")
+    ap.add_argument("--from", dest="from_file", metavar="FILE.h5",
+                    help="start from this recorded walk's toe-offs instead of the speed x angle grid")
+    ap.add_argument("--toe-offs", default="3-22", help="with --from: which toe-offs, e.g. 3-22 or 5,9,12")
     ap.add_argument("--step-length", type=float, default=0.75, help="the commanded S (m)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--biped", default=os.path.join(os.path.dirname(__file__), "..", "build", "biped"))
@@ -227,13 +261,20 @@ def main():
         ap.error("--speeds and --angles take comma-separated numbers")
     if not os.path.exists(a.biped):
         ap.error(f"{a.biped} not found (build it first: bash scripts/build.sh)")
-    starts = [(v, g) for v in speeds for g in angles]
+    if a.from_file:
+        try:
+            toe_offs = toe_off_list(a.toe_offs)
+        except ValueError:
+            ap.error("--toe-offs takes whole numbers from 1, e.g. 3-22 or 5,9,12")
+        starts = [recorded_start(os.path.abspath(a.from_file), k) for k in toe_offs]
+    else:
+        starts = [grid_start(v, g) for v in speeds for g in angles]
     with tempfile.TemporaryDirectory() as tmp, concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        runs = list(ex.map(lambda s: walk(a.biped, a.config, a.set, s[0], s[1], tmp), starts))
+        runs = list(ex.map(lambda s: walk(a.biped, a.config, a.set, s, tmp), starts))
     rows = []
-    for (v, g), d in zip(starts, runs):
+    for (fields, _, name), d in zip(starts, runs):
         rows.append({
-            "speed": v, "stance_leg_angle": g, "status": d["status"], "t_end": d["t_end"],
+            **fields, "_name": name, "status": d["status"], "t_end": d["t_end"],
             "steps": d["steps"], "good_steps": good_steps(d["steps_detail"], a.step_length),
             "push_off_speeds": [round(s["push_off_speed"], 3) for s in d["steps_detail"]],
             "step_lengths": [round(s["step_length"], 3) for s in d["steps_detail"]],
@@ -271,13 +312,15 @@ def main():
             k: median([r["push_off_launch"][k] for r in rows
                        if r["status"] != "walked" and r["push_off_launch"] is not None])
             for k in LAUNCH_FIGURES},
+        "from": os.path.abspath(a.from_file) if a.from_file else None,
         "runs": rows,
     }
+    names = [r.pop("_name") for r in rows]
     if a.json:
         print(json.dumps(summary, indent=1))
         return
-    for r in rows:
-        print(f"  speed {r['speed']:.2f} angle {r['stance_leg_angle']:4.1f}: {r['good_steps']:2d} good of "
+    for name, r in zip(names, rows):
+        print(f"  {name}: {r['good_steps']:2d} good of "
               f"{r['steps']:2d} steps, {r['status']} at {r['t_end']:.2f} s; S {r['step_lengths']}")
     print(f"{a.label or a.config}: good steps mean {summary['mean_good_steps']:.2f}, min {min(goods)}, "
           f"max {max(goods)}; {summary['starts_with_6_good_steps']}/{len(rows)} starts with >= 6, "

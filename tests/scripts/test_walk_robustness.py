@@ -112,4 +112,30 @@ assert la is not None and la["com_vy_end_m_per_s"] > 0.0 and la["front_vertical_
 assert d["fell_after_push_off_launch"]["com_vy_end_m_per_s"] == la["com_vy_end_m_per_s"]
 r = subprocess.run([sys.executable, script, cfg, "--speeds", "x"], capture_output=True, text=True)
 assert r.returncode == 2, r.returncode
+
+# starts on the gait itself: a recorded walk's toe-offs (--from), each walked on for one cycle
+assert walk_robustness.toe_off_list("3-5,9") == [3, 4, 5, 9]
+for bad in ("0-2", "5-3", "x"):
+    try:
+        walk_robustness.toe_off_list(bad)
+        raise AssertionError(bad)
+    except ValueError:
+        pass
+with tempfile.TemporaryDirectory() as tmp:
+    rec = os.path.join(tmp, "basic.h5")
+    r = subprocess.run([biped, "simulate", cfg, "-o", rec, "--set", "gait.cycles=1"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    r = subprocess.run([sys.executable, script, cfg, "--from", rec, "--toe-offs", "2-3", "--jobs", "2", "--json",
+                        "--biped", biped, "--set", "gait.cycles=1"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    assert d["starts"] == 2 and [x["toe_off"] for x in d["runs"]] == [2, 3], d["runs"]
+    assert d["from"] == rec and all("speed" not in x and "_name" not in x for x in d["runs"])
+    assert all(x["good_steps"] >= 1 for x in d["runs"]), d["runs"]  # it goes on walking the gait
+    r = subprocess.run([sys.executable, script, cfg, "--from", rec, "--toe-offs", "2", "--jobs", "1",
+                        "--biped", biped, "--set", "gait.cycles=1"], capture_output=True, text=True)
+    assert r.returncode == 0 and "  toe-off   2:" in r.stdout, r.stdout + r.stderr
+    r = subprocess.run([sys.executable, script, cfg, "--from", rec, "--toe-offs", "99", "--biped", biped],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "toe-off 99 was asked" in r.stderr, r.stderr  # biped's own refusal
 print("ok")
