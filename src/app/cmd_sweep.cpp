@@ -35,6 +35,7 @@
 #include "app/commands.hpp"
 #include "config/error.hpp"
 #include "store/metadata.hpp"
+#include "store/walk_start.hpp"
 #include "sweep/progress.hpp"
 #include "sweep/runner.hpp"
 #include "sweep/sweep_spec.hpp"
@@ -46,7 +47,6 @@
 
 #include "biped/version.hpp"
 #include "mpi/sweep_mpi.hpp"
-#include "store/walk_start.hpp"
 #endif
 
 namespace biped::app {
