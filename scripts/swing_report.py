@@ -14,6 +14,10 @@ knee that starts far from straight is snapped onto its extension stop, which can
 body off the ground; with --json, `flight_s`, the longest flight phase (gait/flight.hpp) that
 begins in the swing (0: none), when the file has /runs/0/flights.
 
+Per swing also where App. B's pendulum starts and ends: the CoM's horizontal distance ahead of
+the stance ankle at toe-off and at the end of the swing (m, < 0 behind; the ankle from q and
+the file's body geometry).
+
 Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json] [--push-off]
 
 --push-off: per push-off phase (double support, heel contact to the back toe's lift-off)
@@ -22,7 +26,11 @@ velocity there (vy; > 0 rising), the vertical impulse of the front and back feet
 reaction over it (Iy f, Iy b, N s: with the body weight's m g T_DS they give m Δvy), the front
 knee's mean flexion (deg), and the active moments of the back and front legs' hips, knees and
 ankles (mean, and with --json min and max): where a push-off gains or loses its speed, which
-joints a torque limit holds, and whether it launches the body upward.
+joints a torque limit holds, and whether it launches the body upward. Then what sets the next
+swing's start: the front foot's angle at heel contact (deg, toe up +), the CoM's horizontal
+travel over the double support, the front ankle's own move forward as that foot turns flat
+about its heel, and the CoM ahead (+) of the front ankle at toe-off (= the next swing's
+CoM-ank).
 
 --skip N: leave out the first N swings (or push-offs) from the mean row (default 2: the
 start's transient); when there are no more than N, the mean row is over all of them.
@@ -31,7 +39,25 @@ integral(moment x joint angular velocity) over the swing, the angular velocity f
 recorded joint angles (central differences). Exit code 2 on a usage or open error.
 """
 import json
+import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+
+def ankles(run, np):
+    """(x of the right ankle, x of the left ankle) per sample, from q and the file's body
+    geometry (plot_gait.py reads it from the resolved config); None without q."""
+    if "q" not in run:
+        return None
+    import plot_gait
+    text = run.file.attrs.get("config_yaml", "")
+    text = text.decode() if isinstance(text, bytes) else str(text)
+    g = plot_gait.geometry_from(plot_gait.parse_config(text))
+    q = run["q"][:]
+    return [q[:, 0] + g["thigh"] * np.sin(q[:, 3 + 3 * side]) + g["shank"] * np.sin(q[:, 4 + 3 * side])
+            for side in (0, 1)]
 
 
 def swings(run, np):
@@ -46,6 +72,8 @@ def swings(run, np):
     flights = None
     if "flights" in run:
         flights = list(zip(run["flights/t_start"][:], run["flights/duration"][:]))
+    ankle_x = ankles(run, np)
+    com_x = run["com"][:, 0] if "com" in run else None
     out = []
     for i in range(len(steps["t_toe_off"])):
         t0 = float(steps["t_toe_off"][i])
@@ -78,6 +106,11 @@ def swings(run, np):
             "stance_knee_flexion_toe_off_deg": float(-np.degrees(angle[m, ankle - 1][0])),
             "stance_knee_peak_extension_rate_deg_per_s": float(np.degrees(rate[m, ankle - 1].max())),
         })
+        if ankle_x is not None and com_x is not None:
+            # where App. B's pendulum starts and ends: the CoM ahead (+) of the stance ankle
+            x = com_x[m] - ankle_x[1 - swing_side][m]
+            out[-1]["com_ahead_of_ankle_toe_off_m"] = float(x[0])
+            out[-1]["com_ahead_of_ankle_end_m"] = float(x[-1])
         if flights is not None:
             # the longest flight phase that begins in this swing (0: none)
             out[-1]["flight_s"] = max([float(d) for a, d in flights if t0 <= a < t1] or [0.0])
@@ -95,6 +128,9 @@ def push_offs(run, np):
     vy = run["com_velocity"][:, 1]
     grf = run["grf"][:] if "grf" in run else None
     angle = run["joint_angle"][:] if "joint_angle" in run else None
+    ankle_x = ankles(run, np)
+    com_x = run["com"][:, 0] if "com" in run else None
+    foot_angle = run["q"][:] if "q" in run else None
     steps = run["steps"]
     out = []
     for i in range(len(steps["t_heel_contact"])):
@@ -118,6 +154,15 @@ def push_offs(run, np):
                 row["%s_vertical_impulse_Ns" % role] = float(np.sum(0.5 * (fy[1:] + fy[:-1]) * np.diff(tm)))
         if angle is not None:
             row["front_knee_flexion_mean_deg"] = float(-np.degrees(angle[m, 3 * front + 1]).mean())
+        if ankle_x is not None and com_x is not None:
+            # the next swing's pendulum start is the CoM against the front ankle at toe-off: the
+            # CoM's travel over the double support, less the front ankle's own move forward as
+            # the foot, landed toe-up, turns flat about its heel
+            a, c = ankle_x[front][m], com_x[m]
+            row["front_foot_angle_hc_deg"] = float(math.degrees(foot_angle[m, 5 + 3 * front][0]))
+            row["com_travel_m"] = float(c[-1] - c[0])
+            row["front_ankle_shift_m"] = float(a[-1] - a[0])
+            row["com_ahead_of_front_ankle_toe_off_m"] = float(c[-1] - a[-1])
         for role, side in (("back", 1 - front), ("front", front)):
             for j, name in enumerate(JOINTS):
                 col = u[m, 3 * side + j]
@@ -133,7 +178,9 @@ PUSH_OFF_COLUMNS = [("duration_s", "DS (s)", "%.3f"), ("com_vx_start_m_per_s", "
                     ("com_vy_end_m_per_s", "vy TO", "%.2f"), ("front_vertical_impulse_Ns", "Iy f", "%.1f"),
                     ("back_vertical_impulse_Ns", "Iy b", "%.1f"), ("front_knee_flexion_mean_deg", "f knee°", "%.1f")] + [
     ("%s_%s_mean_Nm" % (role, name), "%s %s" % (role[0], name), "%.1f")
-    for role in ("back", "front") for name in JOINTS]
+    for role in ("back", "front") for name in JOINTS] + [
+    ("front_foot_angle_hc_deg", "foot HC°", "%.1f"), ("com_travel_m", "CoM dx", "%.3f"),
+    ("front_ankle_shift_m", "ank dx", "%+.3f"), ("com_ahead_of_front_ankle_toe_off_m", "CoM-ank", "%+.3f")]
 
 COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("T_planned_s", "App. B T", "%.3f"),
            ("com_vx_toe_off_m_per_s", "vx TO", "%.2f"), ("com_vx_end_m_per_s", "vx end", "%.2f"),
@@ -143,7 +190,8 @@ COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("T_planned_s", "App. B T", "%.3f"),
            ("stance_ankle_active_work_J", "W_u (J)", "%.1f"),
            ("stance_ankle_total_work_J", "W (J)", "%.1f"),
            ("stance_knee_flexion_toe_off_deg", "knee TO", "%.1f"),
-           ("stance_knee_peak_extension_rate_deg_per_s", "knee°/s", "%.0f")]
+           ("stance_knee_peak_extension_rate_deg_per_s", "knee°/s", "%.0f"),
+           ("com_ahead_of_ankle_toe_off_m", "CoM-ank", "%+.3f"), ("com_ahead_of_ankle_end_m", "at end", "%+.3f")]
 
 
 def mean_row(rows, skip, columns=None, count="swings"):
@@ -189,6 +237,7 @@ def main(argv):
         rows = (push_offs if push_off else swings)(f["runs/0"], np)
     columns, kind, side_key = (PUSH_OFF_COLUMNS, "push_offs", "front_side") if push_off else \
         (COLUMNS, "swings", "swing_side")
+    columns = [c for c in columns if all(c[0] in r for r in rows)]  # a file without q or com: fewer
     mean = mean_row(rows, skip, columns, kind)
     if as_json:
         print(json.dumps({kind: rows, "mean": mean, "skip": skip}, indent=1))

@@ -69,6 +69,16 @@ with tempfile.TemporaryDirectory() as tmp:
         # push-offs: after step 1 (left landed at 0.7 s) to 0.85 s, after step 2 (right landed
         # at 1.4 s) to 1.6 s; the second step's t_next_toe_off of 0 (the walk ended) is no push-off
         s["t_next_toe_off"] = [0.85, 1.6]
+    # no q or com: the geometry columns are left out
+    assert "com_ahead_of_ankle_toe_off_m" not in report(path, "--skip", "0")["swings"][0]
+    with h5py.File(path, "a") as f:
+        # legs vertical (every ankle under the hip, whatever the segment lengths), the hip moving
+        # at 1 m/s from x = 1, the CoM 0.2 m behind it; the left foot 0.5 rad toe-up until 0.75 s
+        q = np.zeros((n, 9))
+        q[:, 0] = 1.0 + t
+        q[:, 8] = np.where(t < 0.75, 0.5, 0.0)
+        f["runs/0/q"] = q
+        f["runs/0/com"] = np.stack([q[:, 0] - 0.2, np.ones(n)], axis=1)
     d = report(path, "--skip", "0")
     rows = d["swings"]
     assert len(rows) == 2, rows
@@ -87,6 +97,7 @@ with tempfile.TemporaryDirectory() as tmp:
     assert abs(a["stance_knee_peak_extension_rate_deg_per_s"] - math.degrees(0.2)) < 1e-6, a
     assert b["stance_knee_peak_extension_rate_deg_per_s"] == 0.0, b  # the left knee does not move
     assert (a["flight_s"], b["flight_s"]) == (0.05, 0.02), (a, b)
+    assert abs(a["com_ahead_of_ankle_toe_off_m"] + 0.2) < 1e-12 and abs(a["com_ahead_of_ankle_end_m"] + 0.2) < 1e-12, a
     assert abs(d["mean"]["T_actual_s"] - 0.45) < 1e-12 and d["mean"]["swings"] == 2
     assert abs(report(path)["mean"]["T_actual_s"] - 0.45) < 1e-12  # skip 2 of 2: all kept
 
@@ -108,6 +119,10 @@ with tempfile.TemporaryDirectory() as tmp:
     assert abs(p2["front_vertical_impulse_Ns"] - 60.0) < 0.6 and abs(p2["back_vertical_impulse_Ns"] - 100.0) < 1.0, p2
     # the front knee (left after step 1: column 4, angle 0) is not flexed
     assert p1["front_knee_flexion_mean_deg"] == 0.0
+    # the front (left) foot lands 0.5 rad toe-up; CoM and front ankle both travel 0.15 m
+    assert abs(p1["front_foot_angle_hc_deg"] - math.degrees(0.5)) < 1e-9, p1
+    assert abs(p1["com_travel_m"] - 0.15) < 1e-9 and abs(p1["front_ankle_shift_m"] - 0.15) < 1e-9, p1
+    assert abs(p1["com_ahead_of_front_ankle_toe_off_m"] + 0.2) < 1e-12, p1
 
     # A real walk: one row per landed step, T as the step records give it.
     out = os.path.join(tmp, "walk.h5")
@@ -131,9 +146,40 @@ with tempfile.TemporaryDirectory() as tmp:
     for row, dur in zip(d["push_offs"], ds):
         assert abs(row["duration_s"] - dur) < 1e-12 and 0.1 < dur < 0.3, row
         assert row["back_ankle_min_Nm"] <= row["back_ankle_mean_Nm"] <= row["back_ankle_max_Nm"]
+    # a push-off's end is the next swing's start: the CoM against the same (front, then stance)
+    # ankle at the same toe-off sample
+    swing_start = {r["step"]: r["com_ahead_of_ankle_toe_off_m"] for r in report(out, "--skip", "0")["swings"]}
+    checked = 0
+    for row in d["push_offs"]:
+        if row["step"] + 1 in swing_start:
+            assert abs(row["com_ahead_of_front_ankle_toe_off_m"] - swing_start[row["step"] + 1]) < 1e-12, row
+            checked += 1
+        assert 0.0 < row["com_travel_m"] < 0.4 and -0.3 < row["com_ahead_of_front_ankle_toe_off_m"] < 0.1, row
+    assert checked >= 1
 
     # usage errors
     for bad in ([], [path, "--skip"], [path, "--skip", "x"], [os.path.join(tmp, "missing.h5")]):
         r = subprocess.run([sys.executable, script, *bad], capture_output=True, text=True)
         assert r.returncode == 2, (bad, r.returncode)
+# scripts/pendulum_time.py: for small angles the pendulum is linear, x(t) = x0 cosh(wt) +
+# (v/w) sinh(wt) with w = sqrt(g/l); and a start too slow to pass the top falls back (exit 2)
+sys.path.insert(0, os.path.join(root, "scripts"))
+import pendulum_time  # noqa: E402
+l, x0, xe, v = 50.0, -0.05, 0.05, 0.2
+w = math.sqrt(9.81 / l)
+lo, hi = 0.0, 5.0
+for _ in range(200):
+    mid = 0.5 * (lo + hi)
+    lo, hi = (mid, hi) if x0 * math.cosh(w * mid) + v / w * math.sinh(w * mid) < xe else (lo, mid)
+t_lin = 0.5 * (lo + hi)
+t = pendulum_time.swing_time(x0, v, l, xe)
+assert t is not None and abs(t - t_lin) < 1e-3 * t_lin, (t, t_lin)
+assert pendulum_time.swing_time(-0.3, 0.3, 1.0, 0.3) is None  # stops short of the top
+assert pendulum_time.swing_time(-0.15, 1.24, 1.029, 0.323) < pendulum_time.swing_time(-0.213, 1.24, 1.029, 0.323)
+r = subprocess.run([sys.executable, os.path.join(root, "scripts", "pendulum_time.py"), "-0.213"],
+                   capture_output=True, text=True)
+assert r.returncode == 0 and "T 0.459 s" in r.stdout, r.stdout + r.stderr
+r = subprocess.run([sys.executable, os.path.join(root, "scripts", "pendulum_time.py"), "-0.3", "--v", "0.3",
+                    "--l", "1", "--end", "0.3"], capture_output=True, text=True)
+assert r.returncode == 2 and "falls back" in r.stdout, r.stdout
 print("ok")
