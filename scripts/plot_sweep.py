@@ -14,6 +14,8 @@ without .h5:
                         squares fit S* = a V + b, and the paper's line a = 0.31, b = 0.33
                         (Fig. 17)
   fig18_optimal_energy  E_m* against V (Fig. 18)
+When /analysis was written with --replicates KEY, every figure shows the S x V_TO cells, each
+the mean of its walking replicates (the analysis's rule, analysis/sweep_analysis.hpp).
 S*, E_m*, V and the fit come from the file's /analysis group (`biped analyze FILE.h5`
 writes it: S* refined by a parabola); without it they are the grid minima of E_m per line
 and a numpy fit, and the figures say so. A file where nothing walked still gives the four
@@ -95,7 +97,41 @@ def read(path):
         if np.isfinite(d["max_flight"]) and "longest_flight" in pts:
             d["flew"] = (d["status"] == 0) & (pts["longest_flight"][:] >= d["max_flight"])
         d["title"] = str(f.attrs.get("description", "")) or os.path.basename(path)
+        rkey = f["analysis"].attrs.get("replicate_key", "") if "analysis" in f else ""
+        rkey = rkey.decode() if isinstance(rkey, bytes) else str(rkey)
+        if rkey:
+            flight = pts["longest_flight"][:] if "longest_flight" in pts else np.full(n, np.nan)
+            d = replicate_cells(d, flight, float(f["analysis"].attrs.get("min_walked_fraction", 0.5)))
+            d["title"] += f" (mean over the {rkey} replicates)"
     return d
+
+
+def replicate_cells(d, flight, min_fraction):
+    """The points of a sweep with a replicate axis (biped analyze --replicates) as its cells,
+    by analysis/sweep_analysis.hpp's rule: a replicate walks when it walked without a flight
+    of max_flight or more; a cell walks when at least min_fraction of its replicates do, with
+    their means; else not run if any replicate was not run, fell if any fell, else failed."""
+    keys = list(dict.fromkeys(zip(d["S"].tolist(), d["V_TO"].tolist())))
+    out = {k: [] for k in ("S", "V_TO", "status", "E_m", "speed", "freq")}
+    for S, V in keys:
+        m = (d["S"] == S) & ((d["V_TO"] == V) | (np.isnan(V) & np.isnan(d["V_TO"])))
+        st = d["status"][m]
+        walk = (st == 0) & ~(flight[m] >= d["max_flight"])
+        n = int(walk.sum())
+        out["S"].append(S)
+        out["V_TO"].append(V)
+        if n >= 1 and n >= min_fraction * len(st) - 1e-12:
+            out["status"].append(0)
+            for k in ("E_m", "speed", "freq"):
+                out[k].append(float(np.mean(d[k][m][walk])))
+        else:
+            out["status"].append(-1 if (st == -1).any() else 1 if (st == 1).any() else 2)
+            for k in ("E_m", "speed", "freq"):
+                out[k].append(np.nan)
+    cells = dict(d)
+    cells.update({k: np.array(v, dtype=int if k == "status" else float) for k, v in out.items()})
+    cells["flew"] = np.zeros(len(keys), dtype=bool)  # the flight rule was applied per replicate
+    return cells
 
 
 def optima(d):

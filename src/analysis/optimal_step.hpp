@@ -44,6 +44,7 @@ struct GridPoint {
   double mean_speed = std::numeric_limits<double>::quiet_NaN();        // m/s
   double stride_frequency = std::numeric_limits<double>::quiet_NaN();  // Hz
   double longest_flight_s = std::numeric_limits<double>::quiet_NaN();  // s (gait/flight.hpp; NaN: not recorded)
+  std::size_t replicates = 1, replicates_walked = 0;  // a cell of replicates: how many, and how many walk
 };
 
 // Which walked points count as walking. By default every one; with max_flight_s finite, a
@@ -52,6 +53,12 @@ struct GridPoint {
 // not the walking of Sect. 2.1, whose phases keep a foot on the ground.
 struct AnalysisSettings {
   double max_flight_s = std::numeric_limits<double>::infinity();
+  // Replicates (analysis/sweep_analysis.hpp, grid_points): a grid axis whose values are
+  // repeats of each S × V_TO point (e.g. initial_state.walking.speed, another start); each
+  // point of the analysis is then the cell of its replicates. "" for none.
+  std::string replicate_key;
+  std::size_t replicates = 1;        // per cell (set by grid_points)
+  double min_walked_fraction = 0.5;  // a cell walks when at least this share of its replicates does
 };
 
 struct Optimum {

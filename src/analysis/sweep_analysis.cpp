@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 
 #include "biped/version.hpp"
 #include "config/error.hpp"
@@ -58,6 +59,9 @@ void write_group(store::File& f, const SweepAnalysis& a) {
   g.write_attr_int64("not_run", static_cast<std::int64_t>(a.not_run));
   g.write_attr_int64("flew", static_cast<std::int64_t>(a.flew));
   g.write_attr_double("max_flight", a.settings.max_flight_s);
+  g.write_attr_string("replicate_key", a.settings.replicate_key);
+  g.write_attr_int64("replicates", static_cast<std::int64_t>(a.settings.replicates));
+  g.write_attr_double("min_walked_fraction", a.settings.min_walked_fraction);
   g.write_attr_int64("lines", static_cast<std::int64_t>(a.lines.size()));
   std::int64_t with = 0;
   for (const auto& L : a.lines) with += L.has_optimum;
@@ -112,17 +116,32 @@ void write_group(store::File& f, const SweepAnalysis& a) {
 
 }  // namespace
 
-std::vector<GridPoint> grid_points(const store::SweepFileContent& c) {
-  int s_axis = -1, v_axis = -1;
+std::vector<GridPoint> grid_points(const store::SweepFileContent& c, const AnalysisSettings& settings,
+                                   std::size_t* replicates) {
+  int s_axis = -1, v_axis = -1, r_axis = -1;
+  const std::string& rkey = settings.replicate_key;
   for (std::size_t k = 0; k < c.axes.size(); ++k) {
     const auto& a = c.axes[k];
     if (a.key == kStepLengthKey) s_axis = static_cast<int>(k);
     else if (a.key == kPushOffSpeedKey) v_axis = static_cast<int>(k);
+    else if (!rkey.empty() && a.key == rkey) r_axis = static_cast<int>(k);
     else if (a.size() > 1)
       throw AnalysisInputError(fmt::format("the grid varies {} ({} values): the analysis takes a grid over {} and {} "
-                                           "only (other axes with one value)",
-                                           a.key, a.size(), kStepLengthKey, kPushOffSpeedKey));
+                                           "only (other axes with one value{})",
+                                           a.key, a.size(), kStepLengthKey, kPushOffSpeedKey,
+                                           rkey.empty() ? "; --replicates KEY averages over one more" : ""));
   }
+  if (!rkey.empty() && (rkey == kStepLengthKey || rkey == kPushOffSpeedKey))
+    throw AnalysisInputError(fmt::format("--replicates {}: that is a grid axis of the analysis, not a replicate", rkey));
+  if (!rkey.empty() && r_axis < 0)
+    throw AnalysisInputError(fmt::format("--replicates {}: the grid has no such axis (its axes: {})", rkey, [&] {
+      std::string k;
+      for (const auto& a : c.axes) k += (k.empty() ? "" : ", ") + a.key;
+      return k;
+    }()));
+  if (!(settings.min_walked_fraction > 0.0 && settings.min_walked_fraction <= 1.0))
+    throw AnalysisInputError(fmt::format("--min-walked-fraction {}: expected a share in (0, 1]",
+                                         settings.min_walked_fraction));
   if (s_axis < 0)
     throw AnalysisInputError(fmt::format("the grid has no axis {}: nothing to find an optimal step length over",
                                          kStepLengthKey));
@@ -155,8 +174,62 @@ std::vector<GridPoint> grid_points(const store::SweepFileContent& c) {
     g.mean_speed = c.points[p].figure("mean_speed");
     g.stride_frequency = c.points[p].figure("stride_frequency");
     g.longest_flight_s = c.points[p].figure("longest_flight");  // NaN in files written before it existed
+    g.replicates_walked = g.status == store::PointStatus::kWalked;
   }
-  return pts;
+  if (r_axis < 0) {
+    if (replicates) *replicates = 1;
+    return pts;
+  }
+  // the cells: points with equal (S, V_TO), in the order of their first points
+  std::vector<std::vector<std::size_t>> cells;
+  std::map<std::pair<double, double>, std::size_t> cell_of;
+  for (std::size_t p = 0; p < pts.size(); ++p) {
+    const auto key = std::make_pair(pts[p].step_length_m, pts[p].push_off_speed_m_per_s);
+    const auto [it, fresh] = cell_of.emplace(key, cells.size());
+    if (fresh) cells.emplace_back();
+    cells[it->second].push_back(p);
+  }
+  const std::size_t R = cells.empty() ? 0 : cells.front().size();
+  std::vector<GridPoint> out;
+  out.reserve(cells.size());
+  for (const auto& cell : cells) {
+    if (cell.size() != R)
+      throw AnalysisInputError(fmt::format("--replicates {}: cell S {} m, V_TO {} m/s has {} replicates, others {}", rkey,
+                                           pts[cell.front()].step_length_m, pts[cell.front()].push_off_speed_m_per_s,
+                                           cell.size(), R));
+    GridPoint g = pts[cell.front()];
+    g.replicates = R;
+    g.replicates_walked = 0;
+    double e = 0.0, v = 0.0, f = 0.0, flight = kNaN;
+    bool any_not_run = false, any_fell = false;
+    for (const std::size_t p : cell) {
+      const GridPoint& x = pts[p];
+      any_not_run |= x.status == store::PointStatus::kNotRun;
+      any_fell |= x.status == store::PointStatus::kFell;
+      const bool flew = std::isfinite(settings.max_flight_s) && x.longest_flight_s >= settings.max_flight_s;
+      if (x.status != store::PointStatus::kWalked || flew) continue;
+      ++g.replicates_walked;
+      e += x.E_m;
+      v += x.mean_speed;
+      f += x.stride_frequency;
+      if (std::isfinite(x.longest_flight_s)) flight = std::isfinite(flight) ? std::max(flight, x.longest_flight_s) : x.longest_flight_s;
+    }
+    const double n = static_cast<double>(g.replicates_walked);
+    if (g.replicates_walked >= 1 && n >= settings.min_walked_fraction * static_cast<double>(R) - 1e-12) {
+      g.status = store::PointStatus::kWalked;
+      g.E_m = e / n;
+      g.mean_speed = v / n;
+      g.stride_frequency = f / n;
+      g.longest_flight_s = flight;
+    } else {
+      g.status = any_not_run ? store::PointStatus::kNotRun
+                             : any_fell ? store::PointStatus::kFell : store::PointStatus::kFailed;
+      g.E_m = g.mean_speed = g.stride_frequency = g.longest_flight_s = kNaN;
+    }
+    out.push_back(g);
+  }
+  if (replicates) *replicates = R;
+  return out;
 }
 
 void write_analysis(const std::string& path, const SweepAnalysis& a) {

@@ -4,12 +4,14 @@
 //
 // The file's grid must have an axis gait.step_length (S); gait.push_off_speed (V_TO) is an
 // axis or, when the grid does not vary it, the value in the file's resolved config. Any other
-// axis must hold a single value (a line is one V_TO; more axes would mix lines).
+// axis must hold a single value (a line is one V_TO; more axes would mix lines), except the
+// replicate axis (below).
 //
 // /analysis, L lines (one per V_TO, increasing); every dataset has units and description:
 //   attributes  step_length_key, push_off_speed_key, program_version, git_commit, created_utc,
 //               points_total, walked, fell, failed, not_run, lines, lines_with_optimum,
 //               flew (walked points left out for a flight, AnalysisSettings), max_flight (s; inf: none),
+//               replicate_key ("" none), replicates (per point), min_walked_fraction,
 //               fit_valid (0/1), fit_a, fit_b (m per m/s, m), fit_r2, fit_points, fit_note,
 //               paper_fit_a (0.31), paper_fit_b (0.33)
 //   lines/push_off_speed            L  m/s      V_TO
@@ -44,7 +46,22 @@ class AnalysisInputError : public std::runtime_error {
 
 // The points of a sweep file as GridPoints. Throws AnalysisInputError when the grid is not
 // an S × V_TO grid (see above).
-std::vector<GridPoint> grid_points(const store::SweepFileContent& c);
+//
+// With settings.replicate_key (biped analyze --replicates KEY) that axis may vary too: its
+// values are repeats of each (S, V_TO) point — other starts of a chaotic walk (README
+// "Walking": one walk is one sample) — and each returned point is the cell of its R
+// replicates, in the order of the cells' first points:
+//   a replicate walks    when it walked, and (with max_flight_s) had no flight phase of
+//                        max_flight_s or more: the flight rule applies per replicate, so the
+//                        cells' longest_flight is that of their walking replicates
+//   status               walked when walking replicates / R ≥ min_walked_fraction (and ≥ 1);
+//                        else not run if any replicate was not run; else fell if any fell;
+//                        else failed
+//   E_m, mean_speed, stride_frequency   the means over the walking replicates
+//   replicates, replicates_walked       R and the walking ones
+// *replicates (when given) is set to R; every cell must have the same R.
+std::vector<GridPoint> grid_points(const store::SweepFileContent& c, const AnalysisSettings& settings = {},
+                                   std::size_t* replicates = nullptr);
 
 // Replaces /analysis in the sweep file at path (atomically). Throws StoreError.
 void write_analysis(const std::string& path, const SweepAnalysis& a);

@@ -1,4 +1,4 @@
-// biped analyze OUT.h5 [--json] [--max-flight S]: the analysis of an S × V_TO sweep (Sect. 3.3.2, Figs. 15–18).
+// biped analyze OUT.h5 [--json] [--max-flight S] [--replicates KEY [--min-walked-fraction F]]: the analysis of an S × V_TO sweep (Sect. 3.3.2, Figs. 15–18).
 //
 // The steps:
 //   1. read the sweep file (store/sweep_file.hpp) and its points as the analysis's GridPoints
@@ -48,6 +48,9 @@ std::string to_json(const std::string& file, const SweepAnalysis& a, bool writte
                    a.fell, a.failed, a.not_run);
   j += fmt::format("\"flew\": {}, \"max_flight\": {}, ", a.flew,
                    std::isfinite(a.settings.max_flight_s) ? json::number(a.settings.max_flight_s) : std::string("null"));
+  j += fmt::format("\"replicate_key\": {}, \"replicates\": {}, \"min_walked_fraction\": {}, ",
+                   a.settings.replicate_key.empty() ? std::string("null") : json::string(a.settings.replicate_key),
+                   a.settings.replicates, json::number(a.settings.min_walked_fraction));
   j += "\"lines\": [";
   for (std::size_t i = 0; i < a.lines.size(); ++i) {
     const LineAnalysis& L = a.lines[i];
@@ -89,7 +92,12 @@ std::string fmt_or_dash(double x, const char* spec) {
 std::string to_table(const std::string& file, const SweepAnalysis& a, bool written, const std::string& write_note) {
   std::string t = fmt::format("biped analyze: {} ({} points: {} walked, {} fell, {} failed{})\n", file, a.points,
                               a.walked, a.fell, a.failed, a.not_run ? fmt::format(", {} not run", a.not_run) : "");
-  if (std::isfinite(a.settings.max_flight_s))
+  if (!a.settings.replicate_key.empty())
+    t += fmt::format("  --replicates {}: each point is the mean of its {} replicates that walk, when at least {:g} of "
+                     "them do{}\n",
+                     a.settings.replicate_key, a.settings.replicates, a.settings.min_walked_fraction,
+                     std::isfinite(a.settings.max_flight_s) ? " (a replicate with a flight of --max-flight or more does not)" : "");
+  if (std::isfinite(a.settings.max_flight_s) && a.settings.replicate_key.empty())
     t += fmt::format("  --max-flight {:g} s: {} of the {} walked points left out for a flight phase that long or longer\n",
                      a.settings.max_flight_s, a.flew, a.walked);
   t += "  V_TO m/s  walked  feasible S (m)   S* (m)        E_m* J/(kg m)  V at S* m/s\n";
@@ -133,10 +141,14 @@ int run_analyze(const AnalyzeArgs& a) {
     return kExitBadInput;
   }
   store::SweepFileContent c;
-  std::vector<analysis::GridPoint> pts;
+  std::vector<analysis::GridPoint> pts;  // the analysis's points (cells of replicates with --replicates)
+  analysis::AnalysisSettings settings;
+  settings.max_flight_s = a.max_flight_s;
+  settings.replicate_key = a.replicates;
+  settings.min_walked_fraction = a.min_walked_fraction;
   try {
     c = store::read_sweep_file(a.file);
-    pts = analysis::grid_points(c);
+    pts = analysis::grid_points(c, settings, &settings.replicates);
   } catch (const store::StoreError& e) {
     std::fprintf(stderr, "biped analyze: '%s' is not a readable sweep file: %s\n", a.file.c_str(), e.what());
     return kExitBadInput;
@@ -146,10 +158,9 @@ int run_analyze(const AnalyzeArgs& a) {
   }
 
   // 2. the analysis
-  analysis::AnalysisSettings settings;
-  settings.max_flight_s = a.max_flight_s;
   if (std::isfinite(settings.max_flight_s) &&
-      std::none_of(pts.begin(), pts.end(), [](const analysis::GridPoint& p) { return std::isfinite(p.longest_flight_s); })) {
+      std::none_of(c.points.begin(), c.points.end(),
+                   [](const store::PointResult& p) { return std::isfinite(p.figure("longest_flight")); })) {
     std::fprintf(stderr, "biped analyze: %s: --max-flight %g: the file records no flight phases (longest_flight; "
                  "sweeps before flights were recorded): run the sweep again\n", a.file.c_str(), settings.max_flight_s);
     return kExitBadInput;

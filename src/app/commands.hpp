@@ -47,6 +47,8 @@ struct AnalyzeArgs {
   std::string file;  // a sweep's HDF5 file
   bool json = false;
   double max_flight_s = std::numeric_limits<double>::infinity();  // --max-flight (analysis/optimal_step.hpp)
+  std::string replicates;             // --replicates KEY: the grid axis whose values repeat each point
+  double min_walked_fraction = 0.5;   // --min-walked-fraction F (analysis/sweep_analysis.hpp)
 };
 int run_analyze(const AnalyzeArgs& a);  // app/cmd_analyze.cpp
 

@@ -42,6 +42,12 @@ int main(int argc, char** argv) {
                       "Leave out walked points with a flight phase this long or longer (s; > 0): walking keeps a foot "
                       "on the ground")
       ->check(CLI::PositiveNumber);
+  analyze->add_option("--replicates", analyze_args.replicates,
+                      "A grid axis whose values repeat each S x V_TO point (e.g. initial_state.walking.speed: other "
+                      "starts); each point of the analysis is then the mean of its walking replicates");
+  analyze->add_option("--min-walked-fraction", analyze_args.min_walked_fraction,
+                      "With --replicates: a point walks when at least this share of its replicates does (default 0.5)")
+      ->check(CLI::Range(1e-9, 1.0));
 
   BenchArgs bench_args;
   auto* bench = app.add_subcommand("bench", "Time a walk: CPU per simulated second, per step and per stage, memory");

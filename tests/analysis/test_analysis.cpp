@@ -325,6 +325,129 @@ TEST(AnalysisFile, AGridWithoutStepLengthIsRefused) {
   EXPECT_THROW(biped::analysis::grid_points(c), biped::analysis::AnalysisInputError);
 }
 
+// A grid with a replicate axis: V_TO {1.0, 1.2} x S {0.6, 0.7} x three starts (last fastest).
+// Per cell (S, V_TO): the replicates' statuses, E_m and longest flights.
+biped::store::SweepFileContent replicate_content() {
+  biped::store::SweepFileContent c;
+  c.status = "complete";
+  c.sweep_yaml = "synthetic replicates";
+  biped::store::SweepAxisData v, s, r;
+  v.key = "gait.push_off_speed";
+  v.numbers = {1.0, 1.2};
+  s.key = "gait.step_length";
+  s.numbers = {0.6, 0.7};
+  r.key = "initial_state.walking.speed";
+  r.numbers = {1.1, 1.2, 1.3};
+  c.axes = {v, s, r};
+  const double nan = std::nan("");
+  struct Rep { PointStatus st; double E, flight; };
+  const std::vector<Rep> reps = {
+      {PointStatus::kWalked, 2.0, 0.01}, {PointStatus::kWalked, 4.0, 0.01}, {PointStatus::kFell, nan, nan},    // V 1.0, S 0.6
+      {PointStatus::kWalked, 5.0, 0.01}, {PointStatus::kFell, nan, nan}, {PointStatus::kFell, nan, nan},       // V 1.0, S 0.7
+      {PointStatus::kWalked, 1.0, 0.2}, {PointStatus::kWalked, 3.0, 0.01}, {PointStatus::kWalked, 5.0, nan},   // V 1.2, S 0.6
+      {PointStatus::kNotRun, nan, nan}, {PointStatus::kWalked, 6.0, 0.02}, {PointStatus::kWalked, 8.0, 0.03}}; // V 1.2, S 0.7
+  for (const Rep& x : reps) {
+    biped::store::PointResult p;
+    p.status = x.st;
+    p.figures[static_cast<std::size_t>(biped::store::point_figure_index("E_m"))] = x.E;
+    p.figures[static_cast<std::size_t>(biped::store::point_figure_index("mean_speed"))] = x.E / 2;
+    p.figures[static_cast<std::size_t>(biped::store::point_figure_index("stride_frequency"))] = 1.0;
+    p.figures[static_cast<std::size_t>(biped::store::point_figure_index("longest_flight"))] = x.flight;
+    c.points.push_back(p);
+    c.config_overrides.emplace_back("");
+  }
+  return c;
+}
+
+TEST(AnalysisReplicates, EachPointIsTheMeanOfItsWalkingReplicates) {
+  const auto c = replicate_content();
+  EXPECT_THROW(biped::analysis::grid_points(c), biped::analysis::AnalysisInputError);  // a third axis varies
+  biped::analysis::AnalysisSettings st;
+  st.replicate_key = "initial_state.walking.speed";
+  std::size_t R = 0;
+  auto cells = biped::analysis::grid_points(c, st, &R);
+  ASSERT_EQ(cells.size(), 4u);
+  EXPECT_EQ(R, 3u);
+  // (V 1.0, S 0.6): 2 of 3 walk, E_m 3; (1.0, 0.7): 1 of 3, fell; (1.2, 0.6): 3 of 3, E_m 3,
+  // longest flight 0.2; (1.2, 0.7): 2 of 3 (one not run), E_m 7
+  EXPECT_EQ(cells[0].status, PointStatus::kWalked);
+  EXPECT_DOUBLE_EQ(cells[0].E_m, 3.0);
+  EXPECT_DOUBLE_EQ(cells[0].mean_speed, 1.5);
+  EXPECT_EQ(cells[0].replicates_walked, 2u);
+  EXPECT_EQ(cells[1].status, PointStatus::kFell);
+  EXPECT_TRUE(std::isnan(cells[1].E_m));
+  EXPECT_EQ(cells[2].status, PointStatus::kWalked);
+  EXPECT_DOUBLE_EQ(cells[2].E_m, 3.0);
+  EXPECT_DOUBLE_EQ(cells[2].longest_flight_s, 0.2);
+  EXPECT_EQ(cells[3].status, PointStatus::kWalked);
+  EXPECT_DOUBLE_EQ(cells[3].E_m, 7.0);
+  EXPECT_DOUBLE_EQ(cells[0].step_length_m, 0.6);
+  EXPECT_DOUBLE_EQ(cells[3].push_off_speed_m_per_s, 1.2);
+  // the flight rule per replicate: (1.2, 0.6) loses its flown replicate (E_m 4, 2 of 3)
+  st.max_flight_s = 0.1;
+  cells = biped::analysis::grid_points(c, st);
+  EXPECT_DOUBLE_EQ(cells[2].E_m, 4.0);
+  EXPECT_EQ(cells[2].replicates_walked, 2u);
+  EXPECT_DOUBLE_EQ(cells[2].longest_flight_s, 0.01);
+  // all replicates must walk: (1.0, 0.6) fell, (1.2, 0.7) not run; a lower share: (1.0, 0.7) walks
+  st.max_flight_s = std::numeric_limits<double>::infinity();
+  st.min_walked_fraction = 1.0;
+  cells = biped::analysis::grid_points(c, st);
+  EXPECT_EQ(cells[0].status, PointStatus::kFell);
+  EXPECT_EQ(cells[2].status, PointStatus::kWalked);
+  EXPECT_EQ(cells[3].status, PointStatus::kNotRun);
+  st.min_walked_fraction = 0.3;
+  cells = biped::analysis::grid_points(c, st);
+  EXPECT_EQ(cells[1].status, PointStatus::kWalked);
+  EXPECT_DOUBLE_EQ(cells[1].E_m, 5.0);
+  // the key must be a varying axis other than S and V_TO
+  for (const char* bad : {"body.mass", "gait.step_length"}) {
+    st.replicate_key = bad;
+    EXPECT_THROW(biped::analysis::grid_points(c, st), biped::analysis::AnalysisInputError) << bad;
+  }
+  st.replicate_key = "initial_state.walking.speed";
+  st.min_walked_fraction = 0.0;
+  EXPECT_THROW(biped::analysis::grid_points(c, st), biped::analysis::AnalysisInputError);
+}
+
+// The command with --replicates, /analysis's record of it, and plot_sweep.py's cells (the
+// same rule in Python) against the C++ ones.
+TEST(AnalysisReplicates, CommandAndFigures) {
+  TempDir d;
+  const std::string path = d.file("replicates.h5");
+  biped::store::write_sweep_file(path, replicate_content());
+  const Cmd no = run(std::string("'") + BIPED_BINARY + "' analyze '" + path + "'", d);
+  EXPECT_EQ(no.rc, 2);
+  EXPECT_NE(no.err.find("--replicates KEY averages over one more"), std::string::npos) << no.err;
+  const Cmd r = run(std::string("'") + BIPED_BINARY + "' analyze '" + path +
+                        "' --replicates initial_state.walking.speed --json", d);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("\"replicate_key\": \"initial_state.walking.speed\", \"replicates\": 3, "
+                       "\"min_walked_fraction\": 0.5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"points\": 4, \"walked\": 3, \"fell\": 1"), std::string::npos) << r.out;
+  {
+    biped::store::File f(path, biped::store::FileMode::kReadOnly);
+    const auto g = f.open_group("analysis");
+    EXPECT_EQ(g.read_attr_string("replicate_key"), "initial_state.walking.speed");
+    EXPECT_EQ(g.read_attr_int64("replicates"), 3);
+    EXPECT_EQ(g.read_attr_double("min_walked_fraction"), 0.5);
+  }
+  const Cmd t = run(std::string("'") + BIPED_BINARY + "' analyze '" + path + "' --replicates initial_state.walking.speed", d);
+  EXPECT_NE(t.out.find("each point is the mean of its 3 replicates that walk, when at least 0.5 of them do"),
+            std::string::npos) << t.out;
+  EXPECT_EQ(run(std::string("'") + BIPED_BINARY + "' analyze '" + path + "' --replicates body.mass", d).rc, 2);
+  if (run("/usr/bin/python3 -c 'import h5py, matplotlib, numpy'", d).rc != 0) GTEST_SKIP() << "no h5py/matplotlib";
+  const std::string scripts = std::string(BIPED_SOURCE_DIR) + "/scripts";
+  const Cmd p = run("/usr/bin/python3 -c \"import sys; sys.path.insert(0, '" + scripts +
+                        "'); import plot_sweep; d = plot_sweep.read('" + path +
+                        "'); print(list(d['status']), [round(float(x), 6) for x in d['E_m']])\"", d);
+  EXPECT_EQ(p.rc, 0) << p.err;
+  EXPECT_NE(p.out.find("[0, 1, 0, 0] [3.0, nan, 3.0, 7.0]"), std::string::npos) << p.out;
+  const Cmd fig = run("/usr/bin/python3 '" + scripts + "/plot_sweep.py' '" + path + "' -o '" + d.file("figs") + "'", d);
+  EXPECT_EQ(fig.rc, 0) << fig.err;
+  EXPECT_TRUE(fs::exists(d.file("figs") + "/replicates_fig16_energy.png")) << fig.err;
+}
+
 TEST(AnalysisCli, AnalyzeJsonAndTheFigures) {
   TempDir d;
   const std::string path = d.file("synthetic.h5");
