@@ -93,8 +93,8 @@ std::string to_table(const std::string& file, const SweepAnalysis& a, bool writt
   std::string t = fmt::format("biped analyze: {} ({} points: {} walked, {} fell, {} failed{})\n", file, a.points,
                               a.walked, a.fell, a.failed, a.not_run ? fmt::format(", {} not run", a.not_run) : "");
   if (!a.settings.replicate_key.empty())
-    t += fmt::format("  --replicates {}: each point is the mean of its {} replicates that walk, when at least {:g} of "
-                     "them do{}\n",
+    t += fmt::format("  --replicates {}: each point is the mean of those of its {} replicates that walk, when their "
+                     "share is at least {:g}{}\n",
                      a.settings.replicate_key, a.settings.replicates, a.settings.min_walked_fraction,
                      std::isfinite(a.settings.max_flight_s) ? " (a replicate with a flight of --max-flight or more does not)" : "");
   if (std::isfinite(a.settings.max_flight_s) && a.settings.replicate_key.empty())

@@ -433,7 +433,7 @@ TEST(AnalysisReplicates, CommandAndFigures) {
     EXPECT_EQ(g.read_attr_double("min_walked_fraction"), 0.5);
   }
   const Cmd t = run(std::string("'") + BIPED_BINARY + "' analyze '" + path + "' --replicates initial_state.walking.speed", d);
-  EXPECT_NE(t.out.find("each point is the mean of its 3 replicates that walk, when at least 0.5 of them do"),
+  EXPECT_NE(t.out.find("each point is the mean of those of its 3 replicates that walk, when their share is at least 0.5"),
             std::string::npos) << t.out;
   EXPECT_EQ(run(std::string("'") + BIPED_BINARY + "' analyze '" + path + "' --replicates body.mass", d).rc, 2);
   if (run("/usr/bin/python3 -c 'import h5py, matplotlib, numpy'", d).rc != 0) GTEST_SKIP() << "no h5py/matplotlib";
