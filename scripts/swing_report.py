@@ -14,7 +14,9 @@ knee that starts far from straight is snapped onto its extension stop, which can
 body off the ground; with --json, `flight_s`, the longest flight phase (gait/flight.hpp) that
 begins in the swing (0: none), when the file has /runs/0/flights.
 
-Per swing also where App. B's pendulum starts and ends: the CoM's horizontal distance ahead of
+Per swing also the swing femur against its end-point reference (Table C2's "Swing Femur R",
+steps/swing_thigh_reference): the reference, the femur's largest angle in the swing and its
+angle at the end (deg, forward +). And where App. B's pendulum starts and ends: the CoM's horizontal distance ahead of
 the stance ankle at toe-off and at the end of the swing (m, < 0 behind; the ankle from q and
 the file's body geometry).
 
@@ -106,6 +108,13 @@ def swings(run, np):
             "stance_knee_flexion_toe_off_deg": float(-np.degrees(angle[m, ankle - 1][0])),
             "stance_knee_peak_extension_rate_deg_per_s": float(np.degrees(rate[m, ankle - 1].max())),
         })
+        if "q" in run and "swing_thigh_reference" in steps:
+            # the swing femur against its end-point reference (Table C2, reconstructed): its
+            # largest angle during the swing and its angle at the swing's end (deg, forward +)
+            thigh = np.degrees(run["q"][:, 3 + 3 * swing_side][m])
+            out[-1]["swing_thigh_reference_deg"] = float(steps["swing_thigh_reference"][i])
+            out[-1]["swing_thigh_peak_deg"] = float(thigh.max())
+            out[-1]["swing_thigh_end_deg"] = float(thigh[-1])
         if ankle_x is not None and com_x is not None:
             # where App. B's pendulum starts and ends: the CoM ahead (+) of the stance ankle
             x = com_x[m] - ankle_x[1 - swing_side][m]
@@ -191,7 +200,9 @@ COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("T_planned_s", "App. B T", "%.3f"),
            ("stance_ankle_total_work_J", "W (J)", "%.1f"),
            ("stance_knee_flexion_toe_off_deg", "knee TO", "%.1f"),
            ("stance_knee_peak_extension_rate_deg_per_s", "knee°/s", "%.0f"),
-           ("com_ahead_of_ankle_toe_off_m", "CoM-ank", "%+.3f"), ("com_ahead_of_ankle_end_m", "at end", "%+.3f")]
+           ("com_ahead_of_ankle_toe_off_m", "CoM-ank", "%+.3f"), ("com_ahead_of_ankle_end_m", "at end", "%+.3f"),
+           ("swing_thigh_reference_deg", "thigh ref", "%.1f"), ("swing_thigh_peak_deg", "peak", "%.1f"),
+           ("swing_thigh_end_deg", "at end", "%.1f")]
 
 
 def mean_row(rows, skip, columns=None, count="swings"):

@@ -66,17 +66,21 @@ with tempfile.TemporaryDirectory() as tmp:
         s["t_heel_contact"] = [0.7, 1.4]
         s["swing_side"] = [1.0, 0.0]
         s["planned_step_time"] = [0.45, 0.38]
+        s["swing_thigh_reference"] = [25.0, 24.0]
         # push-offs: after step 1 (left landed at 0.7 s) to 0.85 s, after step 2 (right landed
         # at 1.4 s) to 1.6 s; the second step's t_next_toe_off of 0 (the walk ended) is no push-off
         s["t_next_toe_off"] = [0.85, 1.6]
     # no q or com: the geometry columns are left out
     assert "com_ahead_of_ankle_toe_off_m" not in report(path, "--skip", "0")["swings"][0]
     with h5py.File(path, "a") as f:
-        # legs vertical (every ankle under the hip, whatever the segment lengths), the hip moving
+        # every ankle under the hip (legs vertical; the left one bent, for its lengths in plot_gait.py's
+        # defaults, since the file has no config), the hip moving
         # at 1 m/s from x = 1, the CoM 0.2 m behind it; the left foot 0.5 rad toe-up until 0.75 s
         q = np.zeros((n, 9))
         q[:, 0] = 1.0 + t
         q[:, 8] = np.where(t < 0.75, 0.5, 0.0)
+        q[:, 6] = 0.2 - 0.5 * np.abs(t - 0.5)  # the left thigh: forward to 0.2 rad at 0.5 s, then back,
+        q[:, 7] = -np.arcsin(0.4655 / 0.4674 * np.sin(q[:, 6]))  # the shank so that the ankle stays under the hip
         f["runs/0/q"] = q
         f["runs/0/com"] = np.stack([q[:, 0] - 0.2, np.ones(n)], axis=1)
     d = report(path, "--skip", "0")
@@ -98,6 +102,10 @@ with tempfile.TemporaryDirectory() as tmp:
     assert b["stance_knee_peak_extension_rate_deg_per_s"] == 0.0, b  # the left knee does not move
     assert (a["flight_s"], b["flight_s"]) == (0.05, 0.02), (a, b)
     assert abs(a["com_ahead_of_ankle_toe_off_m"] + 0.2) < 1e-12 and abs(a["com_ahead_of_ankle_end_m"] + 0.2) < 1e-12, a
+    # the swing femur (left thigh, q column 6): its peak at 0.5 s, its last swing sample at 0.699 s
+    assert a["swing_thigh_reference_deg"] == 25.0
+    assert abs(a["swing_thigh_peak_deg"] - math.degrees(0.2)) < 1e-6, a
+    assert abs(a["swing_thigh_end_deg"] - math.degrees(0.2 - 0.5 * 0.199)) < 1e-6, a
     assert abs(d["mean"]["T_actual_s"] - 0.45) < 1e-12 and d["mean"]["swings"] == 2
     assert abs(report(path)["mean"]["T_actual_s"] - 0.45) < 1e-12  # skip 2 of 2: all kept
 
@@ -136,6 +144,7 @@ with tempfile.TemporaryDirectory() as tmp:
     assert len(d["swings"]) == len(landed) >= 2, (d["swings"], landed)
     for row, (t0, t1) in zip(d["swings"], landed):
         assert abs(row["T_actual_s"] - (t1 - t0)) < 1e-12
+        assert row["swing_thigh_peak_deg"] >= row["swing_thigh_end_deg"] and 0 < row["swing_thigh_reference_deg"] < 60, row
         assert 0.2 < row["T_actual_s"] < 1.0 and 0.5 < row["com_vx_toe_off_m_per_s"] < 2.0, row
     # its push-offs: one per landed step followed by a toe-off, as long as the double support
     d = report(out, "--push-off")
