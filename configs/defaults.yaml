@@ -193,8 +193,9 @@ initial_state:
     trunk_angle: 0           # deg, forward lean +
     penetration: 0.0002      # m: stance sole in the ground (about the static load)
   recorded:                  # posture: recorded — where a recorded walk was, at one of its toe-offs
-    file: ""                 # a walk's HDF5 (biped simulate -o, or a sweep point's run file), from the working directory
+    file: ""                 # a walk's HDF5 (biped simulate -o, or a sweep's with store_trajectories), from the working directory
     toe_off: 1               # which toe-off (1: its first swing, t = 0); q, q̇, contacts, u(k−1) restored (store/walk_start.hpp)
+    run: 0                   # which run of the file, /runs/<run> (a sweep with store_trajectories: its point)
 
 # ---- controller (Sect. 2.3) ----------------------------------------------------------------
 controller:

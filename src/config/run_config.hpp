@@ -28,9 +28,10 @@ enum class Posture { kStanding, kWalking, kRecorded };
 
 // A start where a recorded walk was (store/walk_start.hpp): its state at a toe-off.
 struct RecordedStart {
-  std::string file;  // a walk's HDF5 file (biped simulate -o, or a sweep point's run file);
+  std::string file;  // a walk's HDF5 file (biped simulate -o, or a sweep's with its trajectories);
                      // relative paths from the working directory, as -o's are
   int toe_off = 1;   // which of its toe-offs (1: the first swing's start, t = 0)
+  int run = 0;       // which run of the file: /runs/<run> (a sweep stores one per point)
 };
 
 // The state at t = 0. Coordinates as in model/types.hpp: hip x, hip y, seven absolute
@@ -87,8 +88,10 @@ inline const std::array<Unit, model::kNq> kQdotUnits = {
 
 template <class V>
 void visit(V& v, RecordedStart& s) {
-  v.field("file", s.file, "a walk's HDF5 file (biped simulate -o or a sweep point's run file), from the working directory");
+  v.field("file", s.file, "a walk's HDF5 file (biped simulate -o, or a sweep's with store_trajectories), from the working directory");
   v.field("toe_off", s.toe_off, Range::at_least(1), "the toe-off whose state starts the walk (1: the file's first swing)");
+  v.field("run", s.run, Range::at_least(0),
+          "which run of the file: /runs/<run> (biped simulate writes /runs/0; a sweep with store_trajectories one per point)");
 }
 
 template <class V>

@@ -25,17 +25,18 @@ std::array<double, n> row(const Array<T>& a, std::size_t i, const std::string& w
 
 }  // namespace
 
-gait::StartState read_walk_start(const std::string& path, int toe_off, const model::Model& m) {
+gait::StartState read_walk_start(const std::string& path, int toe_off, const model::Model& m, int run) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw StoreError(fmt::format("store: '{}' is not a file (relative paths are from the working directory)", path));
   File f(path, FileMode::kReadOnly);
-  const std::string group = f.exists("/runs/0/steps") ? "/runs/0" : f.exists("/run/steps") ? "/run" : "";
+  const std::string runs = fmt::format("/runs/{}", run);
+  const std::string group = f.exists(runs + "/steps") ? runs : (run == 0 && f.exists("/run/steps")) ? "/run" : "";
   if (group.empty())
-    throw StoreError(fmt::format("store: '{}' holds no walk (no /runs/0/steps or /run/steps): "
-                                 "a recorded start needs a file of `biped simulate` with controller qdmc "
-                                 "or a sweep point's run file",
-                                 path));
+    throw StoreError(fmt::format("store: '{}' holds no walk at {} (no {}/steps): a recorded start needs a file of "
+                                 "`biped simulate` with controller qdmc, or of a sweep with store_trajectories "
+                                 "(initial_state.recorded.run: its point)",
+                                 path, runs, runs));
   const Group g = f.open_group(group);
   const std::string where = path + ":" + group;
   const auto t_toe = g.read_array<double>("steps/t_toe_off").data;
@@ -106,7 +107,7 @@ gait::StartState read_walk_start(const std::string& path, int toe_off, const mod
 
 gait::StartState walk_start_of(const config::RunConfig& c) {
   if (c.initial.posture == config::Posture::kRecorded)
-    return read_walk_start(c.initial.recorded.file, c.initial.recorded.toe_off, c.model);
+    return read_walk_start(c.initial.recorded.file, c.initial.recorded.toe_off, c.model, c.initial.recorded.run);
   return gait::start_state(c.model, c.initial.walking);
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // A walk that begins where a recorded walk was (initial_state.posture: recorded): the state
-// at the k-th toe-off of a file written by `biped simulate` (/runs/0) or a sweep point's run
-// file (/run), so that an experiment (torque limits, a passive joint, other commands) can
+// at the k-th toe-off of the run /runs/<run> of a file written by `biped simulate` (/runs/0)
+// or by a sweep with store_trajectories (/runs/<point>), so that an experiment (torque limits, a passive joint, other commands) can
 // start from a gait that has already settled instead of from the walking posture.
 //
 // What is restored, from the file's trajectory sample at that toe-off's time (the walker
@@ -18,7 +18,7 @@
 // push-off reference of the double support before: the first swing is planned by App. B from
 // this state as every swing is.
 //
-// Checks (StoreError with the file, the group and what is wrong): the file is a walk's, the
+// Checks (StoreError with the file, the group and what is wrong): the run is a walk's, the
 // toe-off exists (1 ≤ k ≤ steps), a sample lies at its time (within 1e-9 s), and the
 // contact forces this model computes at the restored state equal the recorded ones (within
 // 1e-6 N + 1e-9 |F|): a file from another ground, contact model or body is refused, since
@@ -31,7 +31,7 @@
 
 namespace biped::store {
 
-gait::StartState read_walk_start(const std::string& path, int toe_off, const model::Model& m);
+gait::StartState read_walk_start(const std::string& path, int toe_off, const model::Model& m, int run = 0);
 
 // The walk's start as the config says: the walking posture (gait::start_state) or a recorded
 // walk (read_walk_start of initial_state.recorded). Throws StoreError for a recorded start

@@ -136,7 +136,17 @@ TEST(WalkStart, RefusesWhatDoesNotFit) {
     store::write_trajectory(run, rec.walk.trajectory);  // a trajectory, but no steps
   }
   const std::string none = message(d.file("passive.h5"), 1, c.model);
-  EXPECT_NE(none.find("holds no walk"), std::string::npos) << none;
+  EXPECT_NE(none.find("holds no walk at /runs/0"), std::string::npos) << none;
+  {  // a sweep's file holds a walk per point, /runs/<point>: run 3 here, no run 0
+    store::File f(d.file("sweep.h5"), store::FileMode::kCreateTruncate);
+    store::Group run = f.create_group("runs/3");
+    store::write_walk(run, rec.walk, gait::summarize(c.model, rec.walk));
+  }
+  EXPECT_NE(message(d.file("sweep.h5"), 2, c.model).find("holds no walk at /runs/0"), std::string::npos);
+  const gait::StartState three = store::read_walk_start(d.file("sweep.h5"), 2, c.model, 3);
+  const gait::StartState zero = store::read_walk_start(rec.path, 2, c.model);
+  EXPECT_EQ(three.state.x, zero.state.x);
+  EXPECT_EQ(three.stance_side, zero.stance_side);
   EXPECT_NE(message(d.file("missing.h5"), 1, c.model), "");
 }
 
