@@ -12,10 +12,6 @@ namespace {
 
 using store::PointStatus;
 
-bool flew(const GridPoint& p, const AnalysisSettings& s) {
-  return p.status == PointStatus::kWalked && p.longest_flight_s >= s.max_flight_s;  // false for NaN
-}
-bool feasible(const GridPoint& p, const AnalysisSettings& s) { return p.status == PointStatus::kWalked && !flew(p, s); }
 bool usable(const GridPoint& p, const AnalysisSettings& s) { return feasible(p, s) && std::isfinite(p.E_m); }
 
 // Linear interpolation of y(x) at xq between (x0, y0) and (x1, y1).
@@ -26,6 +22,12 @@ double lerp(double x0, double y0, double x1, double y1, double xq) {
 }
 
 }  // namespace
+
+bool flew(const GridPoint& p, const AnalysisSettings& s) {
+  return p.status == PointStatus::kWalked && p.longest_flight_s >= s.max_flight_s;  // false for NaN
+}
+
+bool feasible(const GridPoint& p, const AnalysisSettings& s) { return p.status == PointStatus::kWalked && !flew(p, s); }
 
 bool parabola_vertex(double x0, double y0, double x1, double y1, double x2, double y2, double& xv, double& yv) {
   // Newton form: y = y0 + d01 (x − x0) + c (x − x0)(x − x1), c the second divided difference

@@ -57,7 +57,7 @@ struct AnalysisSettings {
   // repeats of each S × V_TO point (e.g. initial_state.walking.speed, another start); each
   // point of the analysis is then the cell of its replicates. "" for none.
   std::string replicate_key;
-  std::size_t replicates = 1;        // per cell (set by grid_points)
+  std::size_t replicates = 1;        // per cell (for the record: the points' GridPoint::replicates)
   double min_walked_fraction = 0.5;  // a cell walks when at least this share of its replicates does
 };
 
@@ -97,6 +97,11 @@ struct SweepAnalysis {
   std::size_t flew = 0;             // walked points left out (AnalysisSettings)
   AnalysisSettings settings;
 };
+
+// The rule above: a walked point with a flight phase of max_flight_s or more (never one with
+// a NaN flight); feasible: walked and not flown.
+bool flew(const GridPoint& p, const AnalysisSettings& settings);
+bool feasible(const GridPoint& p, const AnalysisSettings& settings);
 
 SweepAnalysis analyze(const std::vector<GridPoint>& points, const AnalysisSettings& settings = {});
 

@@ -116,8 +116,7 @@ void write_group(store::File& f, const SweepAnalysis& a) {
 
 }  // namespace
 
-std::vector<GridPoint> grid_points(const store::SweepFileContent& c, const AnalysisSettings& settings,
-                                   std::size_t* replicates) {
+std::vector<GridPoint> grid_points(const store::SweepFileContent& c, const AnalysisSettings& settings) {
   int s_axis = -1, v_axis = -1, r_axis = -1;
   const std::string& rkey = settings.replicate_key;
   for (std::size_t k = 0; k < c.axes.size(); ++k) {
@@ -176,10 +175,7 @@ std::vector<GridPoint> grid_points(const store::SweepFileContent& c, const Analy
     g.longest_flight_s = c.points[p].figure("longest_flight");  // NaN in files written before it existed
     g.replicates_walked = g.status == store::PointStatus::kWalked;
   }
-  if (r_axis < 0) {
-    if (replicates) *replicates = 1;
-    return pts;
-  }
+  if (r_axis < 0) return pts;
   // the cells: points with equal (S, V_TO), in the order of their first points
   std::vector<std::vector<std::size_t>> cells;
   std::map<std::pair<double, double>, std::size_t> cell_of;
@@ -206,8 +202,7 @@ std::vector<GridPoint> grid_points(const store::SweepFileContent& c, const Analy
       const GridPoint& x = pts[p];
       any_not_run |= x.status == store::PointStatus::kNotRun;
       any_fell |= x.status == store::PointStatus::kFell;
-      const bool flew = std::isfinite(settings.max_flight_s) && x.longest_flight_s >= settings.max_flight_s;
-      if (x.status != store::PointStatus::kWalked || flew) continue;
+      if (!feasible(x, settings)) continue;  // the flight rule per replicate
       ++g.replicates_walked;
       e += x.E_m;
       v += x.mean_speed;
@@ -228,7 +223,6 @@ std::vector<GridPoint> grid_points(const store::SweepFileContent& c, const Analy
     }
     out.push_back(g);
   }
-  if (replicates) *replicates = R;
   return out;
 }
 

@@ -58,10 +58,9 @@ class AnalysisInputError : public std::runtime_error {
 //                        else not run if any replicate was not run; else fell if any fell;
 //                        else failed
 //   E_m, mean_speed, stride_frequency   the means over the walking replicates
-//   replicates, replicates_walked       R and the walking ones
-// *replicates (when given) is set to R; every cell must have the same R.
-std::vector<GridPoint> grid_points(const store::SweepFileContent& c, const AnalysisSettings& settings = {},
-                                   std::size_t* replicates = nullptr);
+//   replicates, replicates_walked       R and the walking ones (every cell must have the same R;
+//                                       without a replicate axis R = 1)
+std::vector<GridPoint> grid_points(const store::SweepFileContent& c, const AnalysisSettings& settings = {});
 
 // Replaces /analysis in the sweep file at path (atomically). Throws StoreError.
 void write_analysis(const std::string& path, const SweepAnalysis& a);

@@ -148,7 +148,8 @@ int run_analyze(const AnalyzeArgs& a) {
   settings.min_walked_fraction = a.min_walked_fraction;
   try {
     c = store::read_sweep_file(a.file);
-    pts = analysis::grid_points(c, settings, &settings.replicates);
+    pts = analysis::grid_points(c, settings);
+    if (!pts.empty()) settings.replicates = pts.front().replicates;
   } catch (const store::StoreError& e) {
     std::fprintf(stderr, "biped analyze: '%s' is not a readable sweep file: %s\n", a.file.c_str(), e.what());
     return kExitBadInput;

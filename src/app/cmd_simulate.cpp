@@ -98,8 +98,7 @@ gait::StartState walk_start(const config::RunConfig& c) {
   try {
     return store::walk_start_of(c);
   } catch (const store::StoreError& e) {
-    throw BadInput(fmt::format("initial_state.recorded (file '{}', toe_off {}): {}", c.initial.recorded.file,
-                               c.initial.recorded.toe_off, e.what()));
+    throw BadInput(e.what());
   }
 }
 

@@ -111,8 +111,7 @@ Loaded load(const SweepArgs& a, bool make_output_dir) {
         store::walk_start_of(c0);
       } catch (const store::StoreError& e) {
         l.code = kExitBadInput;
-        l.error = fmt::format("{}: initial_state.recorded (file '{}', toe_off {}): {}", a.sweep,
-                              c0.initial.recorded.file, c0.initial.recorded.toe_off, e.what());
+        l.error = fmt::format("{}: {}", a.sweep, e.what());
         return l;
       }
     }

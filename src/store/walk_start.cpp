@@ -106,9 +106,14 @@ gait::StartState read_walk_start(const std::string& path, int toe_off, const mod
 }
 
 gait::StartState walk_start_of(const config::RunConfig& c) {
-  if (c.initial.posture == config::Posture::kRecorded)
-    return read_walk_start(c.initial.recorded.file, c.initial.recorded.toe_off, c.model, c.initial.recorded.run);
-  return gait::start_state(c.model, c.initial.walking);
+  if (c.initial.posture != config::Posture::kRecorded) return gait::start_state(c.model, c.initial.walking);
+  const config::RecordedStart& r = c.initial.recorded;
+  try {
+    return read_walk_start(r.file, r.toe_off, c.model, r.run);
+  } catch (const StoreError& e) {
+    throw StoreError(fmt::format("initial_state.recorded (file '{}', toe_off {}, run {}): {}", r.file, r.toe_off,
+                                 r.run, e.what()));
+  }
 }
 
 }  // namespace biped::store

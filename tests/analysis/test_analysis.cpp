@@ -364,9 +364,9 @@ TEST(AnalysisReplicates, EachPointIsTheMeanOfItsWalkingReplicates) {
   EXPECT_THROW(biped::analysis::grid_points(c), biped::analysis::AnalysisInputError);  // a third axis varies
   biped::analysis::AnalysisSettings st;
   st.replicate_key = "initial_state.walking.speed";
-  std::size_t R = 0;
-  auto cells = biped::analysis::grid_points(c, st, &R);
+  auto cells = biped::analysis::grid_points(c, st);
   ASSERT_EQ(cells.size(), 4u);
+  const std::size_t R = cells.front().replicates;
   EXPECT_EQ(R, 3u);
   // (V 1.0, S 0.6): 2 of 3 walk, E_m 3; (1.0, 0.7): 1 of 3, fell; (1.2, 0.6): 3 of 3, E_m 3,
   // longest flight 0.2; (1.2, 0.7): 2 of 3 (one not run), E_m 7
