@@ -61,13 +61,22 @@ gait:
   back_knee_weight: 100              # γ per rad
   stance_foot_flat_weight: 0         # γ per rad: off since session 4 (README "Walking")
   swing_ankle_weight: 100            # γ per rad (reference: swing_ankle_at_contact, 0°)
-  # Table C2's push-off objectives and one more, not in the paper: the CoM's velocity along
+  # Table C2's push-off objectives and two more, not in the paper: (1) the CoM's velocity along
   # the front leg (from its ankle) held at 0 through double support, at the weight of Table
   # C2's push-off objectives. App. B plans the swing as the CoM on a circle about that ankle;
   # without it the push-off launches the body along the leg (flights of 0.15-0.24 s seen).
+  # (2) Session 9: the back thigh's rate at the end of double support, 172 deg/s (3 rad/s, the
+  # walking start's swing_thigh_rate), at a low weight, γ 10 per rad/s. Over 169 starts
+  # (README "The back thigh's rate at the end of double support"): γ 3 / 5 / 10 walk 97 / 104 /
+  # 94 of them 10 cycles, as many as without it (96; 30 and more: 37-53), and γ 10 is the
+  # lowest of them from which this config's own start walks. The swing then starts without
+  # the swing hip's early +80 N m push and the stance ankle's brake that comes with it: T
+  # 0.524 against 0.579 s, speed 1.037 against 0.946 m/s, E_m 2.05 against 2.79; but 35
+  # against 15 of the complete walks have a flight of 0.05 s or more.
   push_off:
     objectives:
       - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}
       - {output: front_knee_flexion, reference: 20, weight: 100, type: end_point}
       - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
       - {output: front_com_radial_velocity, reference: 0, weight: 100, type: continuous}
+      - {output: back_thigh_rate, reference: 172, weight: 10, type: end_point}

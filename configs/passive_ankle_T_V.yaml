@@ -58,9 +58,10 @@ gait:
   back_knee_weight: 100              # γ per rad
   stance_foot_flat_weight: 0         # γ per rad: off since session 4 (README "Walking")
   swing_ankle_weight: 100            # γ per rad (reference: swing_ankle_at_contact, 0°)
-  push_off:                          # as configs/basic_gait.yaml: Table C2 + the radial velocity
+  push_off:                          # as configs/basic_gait.yaml: Table C2 + the radial velocity + the back thigh rate
     objectives:
       - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}
       - {output: front_knee_flexion, reference: 20, weight: 100, type: end_point}
       - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
       - {output: front_com_radial_velocity, reference: 0, weight: 100, type: continuous}
+      - {output: back_thigh_rate, reference: 172, weight: 10, type: end_point}

@@ -62,9 +62,10 @@ gait:
       - {output: swing_thigh_angle, reference: reconstructed, weight: 2000, type: end_point}
       - {output: stance_knee_flexion, reference: 0, weight: 60, type: continuous}
       - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
-  push_off:                          # as configs/basic_gait.yaml: Table C2 + the radial velocity
+  push_off:                          # as configs/basic_gait.yaml: Table C2 + the radial velocity + the back thigh rate
     objectives:
       - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}
       - {output: front_knee_flexion, reference: 20, weight: 100, type: end_point}
       - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
       - {output: front_com_radial_velocity, reference: 0, weight: 100, type: continuous}
+      - {output: back_thigh_rate, reference: 172, weight: 10, type: end_point}

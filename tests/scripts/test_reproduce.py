@@ -171,8 +171,11 @@ class QuickRun(unittest.TestCase):
             self.assertIn("## From the basic gait's settled walk", text)
             rows = [l for l in text.splitlines() if l.startswith("| 3.3.2 asymmetric | ") and "stance)" in l]
             self.assertEqual(len(rows), 2, text)
-            self.assertIn("| 2 (t = 0.69 s, left stance) |", rows[0])
-            self.assertIn("| 3 (t = 1.39 s, right stance) |", rows[1])
+            # each row names its toe-off, at the time the basic gait's file has it
+            with h5py.File(os.path.join(d, "basic_gait.h5"), "r") as f:
+                t_to = f["runs/0/steps/t_toe_off"][:]
+            self.assertIn(f"| 2 (t = {t_to[1]:.2f} s, left stance) |", rows[0])
+            self.assertIn(f"| 3 (t = {t_to[2]:.2f} s, right stance) |", rows[1])
             for r in rows:
                 self.assertNotIn("not run", r)
                 self.assertEqual(r.count(" | "), 6, r)
