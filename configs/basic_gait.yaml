@@ -6,10 +6,9 @@
 #   build/biped simulate configs/basic_gait.yaml --json
 #
 # Status (see README "Walking"): from this start the controller walks all 10 cycles, as it
-# does from 24-27 of 49 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py; the range
-# over rounding-level variants: the closed loop is chaotic), this one among them in 2 of 3
-# variants (in the third it falls on the 13th step). The start is the project's default
-# walking start (defaults.yaml); the paper does not give its initial state.
+# does from 94 of 169 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py; the closed
+# loop is chaotic, so one walk is one sample). The start is the project's default walking
+# start (defaults.yaml); the paper does not give its initial state.
 controller:
   type: qdmc
   sample_time: 0.015         # s (not given by the paper): README "Walking", 49 starts: 0.01 4.0, 0.015 9.7-10.0,

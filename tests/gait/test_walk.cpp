@@ -60,9 +60,9 @@ TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
 }
 
 // Issue 4: a three-cycle walk completes without falling, every step within 10 % of the
-// commanded S (measured 0.710-0.777 m over the 8 steps) and the push-offs after the first
-// within 10 % of the commanded V_TO on average (measured 1.24 m/s), with a summary over the
-// cycles.
+// commanded S (measured 0.717-0.777 m over the 8 steps, session 9) and the push-offs after
+// the first within 10 % of the commanded V_TO on average (measured 1.275 m/s), with a summary
+// over the cycles.
 TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   config::RunConfig c = basic_config();
   c.gait.cycles = 3;
@@ -87,9 +87,10 @@ TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   EXPECT_GE(g.cycles_measured, 2);
   EXPECT_NEAR(g.step_length_m, 0.75, 0.075);
   EXPECT_GT(g.mean_speed_m_per_s, 0.5);
-  // ... and it is a walk: no flight phase (gait/flight.hpp) that could pass for a swing. The
-  // only one measured is a 27 ms hop at the end of the first double support (t = 0.683 s);
-  // the passive-ankle walk's push-off launches a 0.19 s flight (README "Reproduction").
+  // ... and it is a walk: no flight phase (gait/flight.hpp) that could pass for a swing. Those
+  // measured are hops at the ends of double supports, 4 of them, the longest 33 ms (session 8's
+  // gait: one of 27 ms); the passive-ankle walk's push-off launches a 0.17 s flight (README
+  // "Reproduction").
   for (const gait::FlightPhase& f : g.flights.phases)
     EXPECT_LT(f.duration_s, 0.05) << "flight from t = " << f.t_start_s << " s";
 }
