@@ -6,9 +6,12 @@
 #   build/biped simulate configs/basic_gait.yaml --json
 #
 # Status (see README "Walking"): from this start the controller walks all 10 cycles, as it
-# does from 94 of 169 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py; the closed
-# loop is chaotic, so one walk is one sample). The start is the project's default walking
-# start (defaults.yaml); the paper does not give its initial state.
+# does from 104 of 169 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py; the closed
+# loop is chaotic, so one walk is one sample). The start is session 4's walking start
+# (1.25 m/s x 15 deg, which the experiments keep) moved to 1.275 m/s in session 9: with the
+# thigh-rate objective 1.25 m/s walks in one of two rounding-level variants and falls after 7
+# steps in the other, and 1.275 is its nearest neighbour on the 169-start grid that walks in
+# both (so do all eight neighbours of 1.25 x 15). The paper does not give its initial state.
 controller:
   type: qdmc
   sample_time: 0.015         # s (not given by the paper): README "Walking", 49 starts: 0.01 4.0, 0.015 9.7-10.0,
@@ -34,7 +37,7 @@ initial_state:
   posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
   walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
     stance_leg: right
-    speed: 1.25               # m/s (see the status above)
+    speed: 1.275              # m/s (see the status above; 1.25 until session 9)
     stance_leg_angle: 15      # deg
     swing_thigh_angle: -15
     swing_knee_flexion: 40
@@ -65,17 +68,16 @@ gait:
   # C2's push-off objectives. App. B plans the swing as the CoM on a circle about that ankle;
   # without it the push-off launches the body along the leg (flights of 0.15-0.24 s seen).
   # (2) Session 9: the back thigh's rate at the end of double support, 172 deg/s (3 rad/s, the
-  # walking start's swing_thigh_rate), at a low weight, γ 10 per rad/s. Over 169 starts
-  # (README "The back thigh's rate at the end of double support"): γ 3 / 5 / 10 walk 97 / 104 /
-  # 94 of them 10 cycles, as many as without it (96; 30 and more: 37-53), and γ 10 is the
-  # lowest of them from which this config's own start walks. The swing then starts without
-  # the swing hip's early +80 N m push and the stance ankle's brake that comes with it: T
-  # 0.524 against 0.579 s, speed 1.037 against 0.946 m/s, E_m 2.05 against 2.79; but 35
-  # against 15 of the complete walks have a flight of 0.05 s or more.
+  # walking start's swing_thigh_rate), at a low weight, γ 5 per rad/s: of 0-1000 tried, the
+  # one with the most of 169 starts walking 10 cycles, in two rounding-level variants (104 and
+  # 104, against 96 and 97 without it, 94 and 91 at γ 10, 37-53 at 30 and more; README "The
+  # back thigh's rate at the end of double support"). The swing then starts without the swing
+  # hip's early +80 N m push and the stance ankle's brake that comes with it: T 0.542 against
+  # 0.579 s, speed 1.003 against 0.946 m/s, E_m 2.26 against 2.79 (169-start means).
   push_off:
     objectives:
       - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}
       - {output: front_knee_flexion, reference: 20, weight: 100, type: end_point}
       - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
       - {output: front_com_radial_velocity, reference: 0, weight: 100, type: continuous}
-      - {output: back_thigh_rate, reference: 172, weight: 10, type: end_point}
+      - {output: back_thigh_rate, reference: 172, weight: 5, type: end_point}

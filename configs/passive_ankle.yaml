@@ -32,7 +32,7 @@ initial_state:
   posture: walking           # start just after toe-off, moving forward (Sect. 3.1 "from
   walking:                   # initial conditions, a symmetric cyclic gait ... within one step")
     stance_leg: right
-    speed: 1.25               # m/s: the basic gait's start
+    speed: 1.25               # m/s: session 4's walking start (the basic gait's until session 9)
     stance_leg_angle: 15      # deg
     swing_thigh_angle: -15
     swing_knee_flexion: 40
@@ -64,4 +64,4 @@ gait:
       - {output: front_knee_flexion, reference: 20, weight: 100, type: end_point}
       - {output: trunk_angle, reference: trunk, weight: 200, type: continuous}
       - {output: front_com_radial_velocity, reference: 0, weight: 100, type: continuous}
-      - {output: back_thigh_rate, reference: 172, weight: 10, type: end_point}
+      - {output: back_thigh_rate, reference: 172, weight: 5, type: end_point}

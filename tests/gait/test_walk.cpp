@@ -33,8 +33,8 @@ gait::WalkResult basic_walk(const std::function<void(config::RunConfig&)>& edit,
 using biped::testing::sample_at;
 }  // namespace
 
-// The first swing: S within 10 % of the commanded 0.75 m (measured 0.777 m), heel contact
-// within 15 % of the reconstructed step time (measured 0.516 s against 0.495 s).
+// The first swing: S within 10 % of the commanded 0.75 m (measured 0.765 m), heel contact
+// within 15 % of the reconstructed step time (measured 0.499 s against 0.484 s).
 TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(0.6);
   ASSERT_GE(r.steps.size(), 1u) << r.status << ": " << r.message;
@@ -47,9 +47,10 @@ TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   EXPECT_LT(s.planned_step_time_s, 0.6);
 }
 
-// Double support and the second swing: the second step within 10 % of S (measured 0.727 m)
-// after the first push-off (V_TO measured 1.203 m/s against 1.25; at the sample time 0.03 s
-// 1.120, a transient from the start: the three-cycle test below checks V_TO over the walk).
+// Double support and the second swing: the second step within 10 % of S (measured 0.710 m)
+// after the first push-off (V_TO measured 1.268 m/s against 1.25; session 8's gait 1.242, at
+// the sample time 0.03 s 1.120, a transient from the start: the three-cycle test below checks
+// V_TO over the walk).
 TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(1.5);
   ASSERT_GE(r.steps.size(), 2u) << r.status << ": " << r.message;
@@ -60,8 +61,8 @@ TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
 }
 
 // Issue 4: a three-cycle walk completes without falling, every step within 10 % of the
-// commanded S (measured 0.717-0.777 m over the 8 steps, session 9) and the push-offs after
-// the first within 10 % of the commanded V_TO on average (measured 1.275 m/s), with a summary
+// commanded S (measured 0.710-0.765 m over the 8 steps, session 9) and the push-offs after
+// the first within 10 % of the commanded V_TO on average (measured 1.28 m/s), with a summary
 // over the cycles.
 TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   config::RunConfig c = basic_config();
@@ -88,9 +89,9 @@ TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   EXPECT_NEAR(g.step_length_m, 0.75, 0.075);
   EXPECT_GT(g.mean_speed_m_per_s, 0.5);
   // ... and it is a walk: no flight phase (gait/flight.hpp) that could pass for a swing. Those
-  // measured are hops at the ends of double supports, 4 of them, the longest 33 ms (session 8's
-  // gait: one of 27 ms); the passive-ankle walk's push-off launches a 0.17 s flight (README
-  // "Reproduction").
+  // measured is a 20 ms hop at the end of a double support (t = 2.838 s; session 8's gait: one
+  // of 27 ms at 0.683 s); the passive-ankle walk's push-off launches flights of 0.17-0.19 s
+  // (README "Reproduction").
   for (const gait::FlightPhase& f : g.flights.phases)
     EXPECT_LT(f.duration_s, 0.05) << "flight from t = " << f.t_start_s << " s";
 }

@@ -2,14 +2,16 @@
 // initial_state.posture: recorded). The independent reference is the recorded walk itself:
 // its state at a toe-off, restored (q, q̇, contact modes, stick anchors from the recorded
 // ground reaction forces, u(k−1)) and walked on with the same config, must retrace the
-// original's next step — the same heel-contact time and step length up to the restart's own
-// rounding (the integrator starts afresh, the first torques differ by 6e-7 N m), which the
-// closed loop amplifies within the step (README "Walking": one walk is one sample). Measured
-// with session 9's basic gait: heel contact < 1e-5 s, S 1.2e-5 m, the posture half-way
-// 1.7e-5 rad; without the restored anchors (and the fit check that refuses them) 5.9e-5 s,
-// 1.8e-4 m and 2.0e-4 rad; without the restored torques 0.035 s, 8.3 mm, 0.18 rad. The
-// tolerances lie between (session 8's gait retraced to 1e-7: the gait, not the restart,
-// changed). A state that does not fit the model is refused, not walked.
+// original's next step — the same heel-contact time and step length to rounding — until the
+// closed loop's chaos lets them part (README "Walking": one walk is one sample). The restart
+// itself differs from the original only at rounding level (the integrator starts afresh), and
+// how far the step amplifies that depends on the gait. Measured with session 9's basic gait:
+// heel contact 1.4e-8 s, S 3.7e-8 m, the posture half-way 1.0e-7 rad; without the restored
+// anchors (and the fit check that refuses them) 7.4e-5 s, 9.8e-5 m and 1.5e-4 rad; without
+// the restored torques 0.021 s, 10 mm and 0.092 rad. (With the thigh-rate objective at γ 10,
+// a gait tried in session 9, the same restart ended 1.2e-5 m off: a gait change can need these
+// tolerances re-measured, not widened blindly.) A state that does not fit the model is
+// refused, not walked.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -106,11 +108,11 @@ TEST(WalkStart, ContinuationRetracesTheRecordedStep) {
   EXPECT_EQ(s.swing_side, orig.swing_side);
   EXPECT_NEAR(s.planned_step_time_s, orig.planned_step_time_s, 1e-9);
   EXPECT_NEAR(s.t_heel_contact_s, orig.t_heel_contact_s - orig.t_toe_off_s, 1e-5);
-  EXPECT_NEAR(s.step_length_m, orig.step_length_m, 5e-5);
+  EXPECT_NEAR(s.step_length_m, orig.step_length_m, 1e-5);
   const double mid = 0.5 * (orig.t_heel_contact_s - orig.t_toe_off_s);
   const auto& a = rec.walk.trajectory.q[sample_at(rec.walk.trajectory, orig.t_toe_off_s + mid)];
   const auto& b = w.trajectory.q[sample_at(w.trajectory, mid)];
-  for (std::size_t j = 0; j < a.size(); ++j) EXPECT_NEAR(a[j], b[j], 5e-5) << j;
+  for (std::size_t j = 0; j < a.size(); ++j) EXPECT_NEAR(a[j], b[j], 1e-6) << j;
 }
 
 // What cannot be started from is refused with the file and the reason.
