@@ -12,7 +12,8 @@
 # Check of the pairing: stride 0.89 + 0.58 = 1.47 m in 0.42 + 0.46 + 2 x 0.17 s = 1.22 s is
 # 1.20 m/s, near the paper's 1.23.
 #
-# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED),
+# from session 4's walking start (1.25 m/s; the basic gait's is 1.275 since session 9);
 # scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
 #
 #   build/biped simulate configs/asymmetric.yaml --json

@@ -4,7 +4,8 @@
 # times asymmetric, T 0.50 s and 0.55 s (right, left: the left push-off falls short of V_TO,
 # so the left swing takes longer). Fig. 10: joint moments.
 #
-# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED),
+# from session 4's walking start (1.25 m/s; the basic gait's is 1.275 since session 9);
 # scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
 #
 #   build/biped simulate configs/passive_ankle.yaml --json

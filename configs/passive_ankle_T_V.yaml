@@ -4,7 +4,8 @@
 # "if for example T and V_TO are supplied, a symmetric step time and an asymmetric step length
 # are expected" (no figures given).
 #
-# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED),
+# from session 4's walking start (1.25 m/s; the basic gait's is 1.275 since session 9);
 # scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
 #
 #   build/biped simulate configs/passive_ankle_T_V.yaml --json

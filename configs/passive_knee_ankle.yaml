@@ -6,7 +6,8 @@
 # unstable); S 0.75 m (the paper gives no S for this experiment: the basic gait's).
 # Paper: walking speed 1.03 m/s, S 0.56 m right and 0.67 m left, T 0.38 s both. Fig. 11.
 #
-# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED),
+# from session 4's walking start (1.25 m/s; the basic gait's is 1.275 since session 9);
 # scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
 #
 #   build/biped simulate configs/passive_knee_ankle.yaml --json

@@ -3,7 +3,8 @@
 # and still a cyclic gait (Fig. 9: hip and ankle moments smaller, knee moments in single
 # stance larger than unconstrained).
 #
-# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED),
+# from session 4's walking start (1.25 m/s; the basic gait's is 1.275 since session 9);
 # scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
 #
 #   build/biped simulate configs/torque_limits_60.yaml --json

@@ -5,7 +5,8 @@
 # replaces has 200). The other objectives are Table C2's; S 0.75 m and V_TO 1.25 m/s commanded
 # (the paper gives no other values). Paper: walking speed 1.05 m/s, S 0.51 m, E_m 5.27 J/(kg m).
 #
-# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED),
+# from session 4's walking start (1.25 m/s; the basic gait's is 1.275 since session 9);
 # scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
 #
 #   build/biped simulate configs/uphill_r01_shank.yaml --json

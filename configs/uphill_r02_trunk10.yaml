@@ -4,7 +4,8 @@
 # Paper: walking speed 1.05 m/s, S 0.62 m, E_m 6.5 J/(kg m). Upright on this slope it falls
 # backwards (configs/uphill_r02_upright.yaml).
 #
-# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED);
+# It is configs/basic_gait.yaml with only what the experiment changes (marked CHANGED),
+# from session 4's walking start (1.25 m/s; the basic gait's is 1.275 since session 9);
 # scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
 #
 #   build/biped simulate configs/uphill_r02_trunk10.yaml --json
