@@ -71,9 +71,10 @@ gait:
   # walking start's swing_thigh_rate), at a low weight, γ 5 per rad/s: of 0-1000 tried, the
   # one with the most of 169 starts walking 10 cycles, in two rounding-level variants (104 and
   # 104, against 96 and 97 without it, 94 and 91 at γ 10, 37-53 at 30 and more; README "The
-  # back thigh's rate at the end of double support"). The swing then starts without the swing
-  # hip's early +80 N m push and the stance ankle's brake that comes with it: T 0.542 against
-  # 0.579 s, speed 1.003 against 0.946 m/s, E_m 2.26 against 2.79 (169-start means).
+  # back thigh's rate at the end of double support"). The swing hip then pushes less early in
+  # the swing (peak +61 against +76 N m) and the stance ankle brakes less (-40 against -47 N m):
+  # T 0.542 against 0.579 s, speed 1.003 against 0.946 m/s, E_m 2.26 against 2.79 (169-start
+  # means).
   push_off:
     objectives:
       - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}

@@ -88,8 +88,8 @@ TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   EXPECT_GE(g.cycles_measured, 2);
   EXPECT_NEAR(g.step_length_m, 0.75, 0.075);
   EXPECT_GT(g.mean_speed_m_per_s, 0.5);
-  // ... and it is a walk: no flight phase (gait/flight.hpp) that could pass for a swing. Those
-  // measured is a 20 ms hop at the end of a double support (t = 2.838 s; session 8's gait: one
+  // ... and it is a walk: no flight phase (gait/flight.hpp) that could pass for a swing. The
+  // one measured is a 20 ms hop at the end of a double support (t = 2.838 s; session 8's gait: one
   // of 27 ms at 0.683 s); the passive-ankle walk's push-off launches flights of 0.17-0.19 s
   // (README "Reproduction").
   for (const gait::FlightPhase& f : g.flights.phases)

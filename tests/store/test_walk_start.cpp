@@ -35,7 +35,7 @@ config::RunConfig basic_config() {
   return config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
 }
 
-// The basic gait's first 2.5 s (toe-offs at 0, 0.69, 1.395 and 2.16 s), written as
+// The basic gait's first 2.5 s (toe-offs at 0, 0.675, 1.425 and 2.13 s), written as
 // `biped simulate` writes it.
 struct Recorded {
   biped::testing::TempDir dir;
