@@ -16,7 +16,8 @@ begins in the swing (0: none), when the file has /runs/0/flights.
 
 Per swing also the swing femur against its end-point reference (Table C2's "Swing Femur R",
 steps/swing_thigh_reference): the reference, the femur's largest angle in the swing and its
-angle at the end (deg, forward +). And where App. B's pendulum starts and ends: the CoM's horizontal distance ahead of
+angle at the end (deg, forward +), and its rate at the swing's first sample (deg/s); and the
+swing hip's largest active moment in the swing (N m, flexion +). And where App. B's pendulum starts and ends: the CoM's horizontal distance ahead of
 the stance ankle at toe-off and at the end of the swing (m, < 0 behind; the ankle from q and
 the file's body geometry).
 
@@ -107,6 +108,8 @@ def swings(run, np):
             # (biped's knee angle is < 0 in flexion, so extension is a positive rate)
             "stance_knee_flexion_toe_off_deg": float(-np.degrees(angle[m, ankle - 1][0])),
             "stance_knee_peak_extension_rate_deg_per_s": float(np.degrees(rate[m, ankle - 1].max())),
+            # the swing hip's largest active moment in the swing (flexion +, N m)
+            "swing_hip_peak_Nm": float(u[m, 3 * swing_side].max()),
         })
         if "q" in run and "swing_thigh_reference" in steps:
             # the swing femur against its end-point reference (Table C2, reconstructed): its
@@ -115,6 +118,11 @@ def swings(run, np):
             out[-1]["swing_thigh_reference_deg"] = float(steps["swing_thigh_reference"][i])
             out[-1]["swing_thigh_peak_deg"] = float(thigh.max())
             out[-1]["swing_thigh_end_deg"] = float(thigh[-1])
+            # how fast the push-off hands the thigh over: its rate at the swing's first sample
+            # (q̇ when the file has it, else the central difference of q; deg/s, forward +)
+            rate_q = run["qd"][:, 3 + 3 * swing_side] if "qd" in run else \
+                np.gradient(run["q"][:, 3 + 3 * swing_side], t)
+            out[-1]["swing_thigh_rate_toe_off_deg_per_s"] = float(np.degrees(rate_q[m][0]))
         if ankle_x is not None and com_x is not None:
             # where App. B's pendulum starts and ends: the CoM ahead (+) of the stance ankle
             x = com_x[m] - ankle_x[1 - swing_side][m]
@@ -202,7 +210,8 @@ COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("T_planned_s", "App. B T", "%.3f"),
            ("stance_knee_peak_extension_rate_deg_per_s", "knee°/s", "%.0f"),
            ("com_ahead_of_ankle_toe_off_m", "CoM-ank", "%+.3f"), ("com_ahead_of_ankle_end_m", "at end", "%+.3f"),
            ("swing_thigh_reference_deg", "thigh ref", "%.1f"), ("swing_thigh_peak_deg", "peak", "%.1f"),
-           ("swing_thigh_end_deg", "at end", "%.1f")]
+           ("swing_thigh_end_deg", "at end", "%.1f"), ("swing_thigh_rate_toe_off_deg_per_s", "thigh°/s", "%.0f"),
+           ("swing_hip_peak_Nm", "hip pk", "%.1f")]
 
 
 def mean_row(rows, skip, columns=None, count="swings"):

@@ -42,6 +42,10 @@ with tempfile.TemporaryDirectory() as tmp:
     passive[:, 2] = -6.0
     angle[:, 2] = 0.5 * t
     u[:, 5] = -10.0
+    # the swing hips, only inside their swings: the left (swing 1's) largest at its last
+    # sample, 0.699 s; the right (swing 2's) 30 N m at 1.2 s
+    u[:, 3] = np.where((t >= 0.2) & (t < 0.7), 50.0 * t, 0.0)
+    u[:, 0] = np.where((t >= 1.0) & (t < 1.4), 30.0 - 10.0 * np.abs(t - 1.2), 0.0)
     angle[:, 1] = -0.3 + 0.2 * t  # swing 1's stance (right) knee extends at 0.2 rad/s from 0.26 rad flexed
     angle[:, 5] = -0.2 * t
     vx = 1.0 + 0.1 * t
@@ -106,6 +110,15 @@ with tempfile.TemporaryDirectory() as tmp:
     assert a["swing_thigh_reference_deg"] == 25.0
     assert abs(a["swing_thigh_peak_deg"] - math.degrees(0.2)) < 1e-6, a
     assert abs(a["swing_thigh_end_deg"] - math.degrees(0.2 - 0.5 * 0.199)) < 1e-6, a
+    # its rate at toe-off (0.2 s, no qd in the file: the central difference of q): +0.5 rad/s
+    assert abs(a["swing_thigh_rate_toe_off_deg_per_s"] - math.degrees(0.5)) < 1e-6, a
+    assert abs(a["swing_hip_peak_Nm"] - 50.0 * 0.699) < 1e-9 and abs(b["swing_hip_peak_Nm"] - 30.0) < 1e-9, (a, b)
+    with h5py.File(path, "a") as f:  # with q̇ in the file, the rate is q̇'s
+        qd = np.zeros((n, 9))
+        qd[:, 6] = 0.7
+        f["runs/0/qd"] = qd
+    a = report(path, "--skip", "0")["swings"][0]
+    assert abs(a["swing_thigh_rate_toe_off_deg_per_s"] - math.degrees(0.7)) < 1e-9, a
     assert abs(d["mean"]["T_actual_s"] - 0.45) < 1e-12 and d["mean"]["swings"] == 2
     assert abs(report(path)["mean"]["T_actual_s"] - 0.45) < 1e-12  # skip 2 of 2: all kept
 
