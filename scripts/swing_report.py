@@ -17,9 +17,9 @@ begins in the swing (0: none), when the file has /runs/0/flights.
 Per swing also the swing femur against its end-point reference (Table C2's "Swing Femur R",
 steps/swing_thigh_reference): the reference, the femur's largest angle in the swing and its
 angle at the end (deg, forward +), and its rate at the swing's first sample (deg/s); and the
-swing hip's largest active moment in the swing (N m, flexion +). And where App. B's pendulum starts and ends: the CoM's horizontal distance ahead of
-the stance ankle at toe-off and at the end of the swing (m, < 0 behind; the ankle from q and
-the file's body geometry).
+swing hip's largest active moment in the swing (N m, flexion +). And where App. B's pendulum
+starts and ends: the CoM's horizontal distance ahead of the stance ankle at toe-off and at the
+end of the swing (m, < 0 behind; the ankle from q and the file's body geometry).
 
 Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json] [--push-off]
 
@@ -77,6 +77,9 @@ def swings(run, np):
         flights = list(zip(run["flights/t_start"][:], run["flights/duration"][:]))
     ankle_x = ankles(run, np)
     com_x = run["com"][:, 0] if "com" in run else None
+    q = run["q"][:] if "q" in run else None
+    # the segment rates: q̇ when the file has it, else the central difference of q
+    q_rate = None if q is None else run["qd"][:] if "qd" in run else np.gradient(q, t, axis=0)
     out = []
     for i in range(len(steps["t_toe_off"])):
         t0 = float(steps["t_toe_off"][i])
@@ -111,18 +114,15 @@ def swings(run, np):
             # the swing hip's largest active moment in the swing (flexion +, N m)
             "swing_hip_peak_Nm": float(u[m, 3 * swing_side].max()),
         })
-        if "q" in run and "swing_thigh_reference" in steps:
+        if q is not None and "swing_thigh_reference" in steps:
             # the swing femur against its end-point reference (Table C2, reconstructed): its
-            # largest angle during the swing and its angle at the swing's end (deg, forward +)
-            thigh = np.degrees(run["q"][:, 3 + 3 * swing_side][m])
+            # largest angle during the swing and its angle at the swing's end (deg, forward +),
+            # and how fast the push-off hands it over: its rate at the swing's first sample
+            thigh = np.degrees(q[m, 3 + 3 * swing_side])
             out[-1]["swing_thigh_reference_deg"] = float(steps["swing_thigh_reference"][i])
             out[-1]["swing_thigh_peak_deg"] = float(thigh.max())
             out[-1]["swing_thigh_end_deg"] = float(thigh[-1])
-            # how fast the push-off hands the thigh over: its rate at the swing's first sample
-            # (q̇ when the file has it, else the central difference of q; deg/s, forward +)
-            rate_q = run["qd"][:, 3 + 3 * swing_side] if "qd" in run else \
-                np.gradient(run["q"][:, 3 + 3 * swing_side], t)
-            out[-1]["swing_thigh_rate_toe_off_deg_per_s"] = float(np.degrees(rate_q[m][0]))
+            out[-1]["swing_thigh_rate_toe_off_deg_per_s"] = float(np.degrees(q_rate[m, 3 + 3 * swing_side][0]))
         if ankle_x is not None and com_x is not None:
             # where App. B's pendulum starts and ends: the CoM ahead (+) of the stance ankle
             x = com_x[m] - ankle_x[1 - swing_side][m]

@@ -7,23 +7,9 @@
 
 #include "plant/plant.hpp"
 #include "store/hdf5.hpp"
+#include "store/trajectory.hpp"
 
 namespace biped::store {
-
-namespace {
-
-// Row `i` of an N×n array as doubles.
-template <typename T, std::size_t n>
-std::array<double, n> row(const Array<T>& a, std::size_t i, const std::string& what, const std::string& where) {
-  if (a.shape.size() < 2 || a.size() < (i + 1) * n)
-    throw StoreError(fmt::format("store: '{}': {} has shape of rank {} and {} values; expected {} per sample", where,
-                                 what, a.shape.size(), a.size(), n));
-  std::array<double, n> r{};
-  for (std::size_t j = 0; j < n; ++j) r[j] = static_cast<double>(a.data[i * n + j]);
-  return r;
-}
-
-}  // namespace
 
 gait::StartState read_walk_start(const std::string& path, int toe_off, const model::Model& m, int run) {
   std::error_code ec;
@@ -47,33 +33,26 @@ gait::StartState read_walk_start(const std::string& path, int toe_off, const mod
   const std::size_t k = static_cast<std::size_t>(toe_off - 1);
   const double t = t_toe[k];
 
-  const auto time = g.read_array<double>("time").data;
-  std::size_t i = time.size();
-  for (std::size_t j = 0; j < time.size(); ++j)
-    if (std::fabs(time[j] - t) <= 1e-9) i = j;  // the last sample at that time
-  if (i == time.size())
+  // the whole trajectory, read and shape-checked as `biped simulate` wrote it (a few ms, once
+  // per walk): q, q̇, the torques, the ground reaction forces and the contact modes of one row
+  const plant::Trajectory tr = read_trajectory(g);
+  std::size_t i = tr.time_s.size();
+  for (std::size_t j = 0; j < tr.time_s.size(); ++j)
+    if (std::fabs(tr.time_s[j] - t) <= 1e-9) i = j;  // the last sample at that time
+  if (i == tr.time_s.size())
     throw StoreError(fmt::format("store: '{}': no recorded sample at toe-off {} (t = {:.6f} s)", where, toe_off, t));
-
-  const auto q = row<double, model::kNq>(g.read_array<double>("q"), i, "q", where);
-  const auto qd = row<double, model::kNq>(g.read_array<double>("qd"), i, "qd", where);
-  const auto u = row<double, model::kNumJoints>(g.read_array<double>("u"), i, "u", where);
-  const auto mode = row<std::uint8_t, model::kNumContacts>(g.read_array<std::uint8_t>("contact_mode"), i,
-                                                           "contact_mode", where);
-  const auto grf = row<double, 2 * model::kNumContacts>(g.read_array<double>("grf"), i, "grf", where);
+  const auto& grf = tr.grf_N[i];
 
   gait::StartState s;
   model::VecQd qv, qdv;
   for (int j = 0; j < model::kNq; ++j) {
-    qv[j] = q[static_cast<std::size_t>(j)];
-    qdv[j] = qd[static_cast<std::size_t>(j)];
+    qv[j] = tr.q[i][static_cast<std::size_t>(j)];
+    qdv[j] = tr.qd[i][static_cast<std::size_t>(j)];
   }
   s.state = plant::make_state(m, qv, qdv, 0.0);
   const double tx = m.ground.tx(), ty = m.ground.ty();
   for (int c = 0; c < model::kNumContacts; ++c) {
-    const std::uint8_t v = mode[static_cast<std::size_t>(c)];
-    if (v > static_cast<std::uint8_t>(model::ContactMode::kSlideBackward))
-      throw StoreError(fmt::format("store: '{}': contact_mode {} of point {} at toe-off {}", where, v, c, toe_off));
-    s.state.contact.mode[c] = static_cast<model::ContactMode>(v);
+    s.state.contact.mode[c] = static_cast<model::ContactMode>(tr.contact_mode[i][static_cast<std::size_t>(c)]);
     const Eigen::Vector2d p = model::contact_point_position(m, qv, c);
     s.state.contact.anchor_x[c] = p.x();
     s.state.contact.anchor_y[c] = p.y();
@@ -101,7 +80,7 @@ gait::StartState read_walk_start(const std::string& path, int toe_off, const mod
           where, toe_off, t, model::kContactNames[c], rx, ry, fx, fy));
   }
   s.stance_side = 1 - static_cast<int>(swing_side[k]);
-  s.u_Nm = u;
+  s.u_Nm = tr.u_Nm[i];
   return s;
 }
 

@@ -18,12 +18,13 @@
 // push-off reference of the double support before: the first swing is planned by App. B from
 // this state as every swing is.
 //
-// Checks (StoreError with the file, the group and what is wrong): the run is a walk's, the
-// toe-off exists (1 ≤ k ≤ steps), a sample lies at its time (within 1e-9 s), and the
-// contact forces this model computes at the restored state equal the recorded ones (within
-// 1e-6 N + 1e-9 |F|): a file from another ground, contact model or body is refused, since
-// its state would start this model in the ground or in the air. Joint stiffness, actuation,
-// torque limits and the controller may differ (that is the point).
+// Checks (StoreError with the file, the group and what is wrong): the run is a walk's, its
+// trajectory has the layout of store/trajectory.hpp (read_trajectory), the toe-off exists
+// (1 ≤ k ≤ steps), a sample lies at its time (within 1e-9 s), and the contact forces this
+// model computes at the restored state equal the recorded ones (within 1e-6 N + 1e-9 |F|): a
+// file from another ground, contact model or body is refused, since its state would start
+// this model in the ground or in the air. Joint stiffness, actuation, torque limits and the
+// controller may differ (that is the point).
 #include <string>
 
 #include "config/run_config.hpp"
