@@ -4,6 +4,7 @@ the paper.
 
 Usage: /usr/bin/python3 scripts/reproduce.py [--biped PATH] [--out DIR] [--only NAME,...]
                                              [--quick] [--set KEY=VALUE ...] [--no-plots] [--no-settled]
+                                             [--no-starts]
 
 For every experiment (EXPERIMENTS below: the basic gait and configs/<name>.yaml of Sects. 3.2
 and 3.3) it runs
@@ -17,7 +18,11 @@ gait beside the paper's (Sect. 3.2.1), the outcome of every run with its message
 drawn, and the wall time of the whole reproduction. Then every level-ground experiment once
 more from the basic gait's walk at its toe-offs 10 and 11 (SETTLED_TOE_OFFS; --set
 initial_state.posture=recorded ...; DIR/<name>_from_basic_<k>.h5) and a table of what those
-walks did (--no-settled: not).
+walks did (--no-settled: not). Last, every experiment from each of the 49 walking starts of
+START_SPEEDS x START_ANGLES (initial_state.walking.speed x stance_leg_angle, 10 cycles each,
+scripts/walk_robustness.py's walk) and a table of how many walk all their cycles, how many
+steps the others land and how they end (--no-starts: not): whether an experiment's outcome
+belongs to its one start (the closed loop is chaotic, README "Walking") or to the experiment.
 
 Status of a quantity:
   reproduced (within 10 %)   the run walked all its cycles and the measured value is within
@@ -29,12 +34,15 @@ Status of a quantity:
                              "—" when nothing could be measured
   reproduced (fell ...)      for the experiment whose paper outcome is a fall
 
---quick: each walk gets `--set gait.cycles=1` (a short run, for tests), plots are skipped.
+--quick: each walk gets `--set gait.cycles=1` (a short run, for tests), plots are skipped, and
+the grid of starts is START_GRID_QUICK (two starts).
 Exit codes: 0 the report was written (whatever the walks did: a fall is a result); 1 a run
 could not be made or read (no binary, a crash, no JSON); 2 bad usage.
 Needs /usr/bin/python3 with numpy and h5py (Debian: python3-h5py).
 """
 import argparse
+import collections
+import concurrent.futures
 import json
 import math
 import os
@@ -42,6 +50,7 @@ import platform
 import re
 import subprocess
 import sys
+import tempfile
 import time
 
 import walk_robustness  # scripts/: flight phases among the steps, and their threshold
@@ -131,6 +140,14 @@ for _e in EXPERIMENTS:
 # from its own setting. --quick walks one cycle, so there the second and third toe-offs.
 SETTLED_TOE_OFFS = (10, 11)
 SETTLED_TOE_OFFS_QUICK = (2, 3)
+
+# Every experiment runs once more from each start of this grid of walking starts
+# (initial_state.walking.speed, m/s x initial_state.walking.stance_leg_angle, deg; --no-starts:
+# not): the 7 x 7 grid on which sessions 4-10 counted the basic gait's robustness (README
+# "Walking"), around the configs' own start, 1.25 m/s x 15 deg. --quick: two starts.
+START_SPEEDS = (1.10, 1.15, 1.20, 1.25, 1.30, 1.35, 1.40)
+START_ANGLES = (12.0, 13.0, 14.0, 15.0, 16.0, 17.0, 18.0)
+START_GRID_QUICK = ((1.25,), (14.0, 16.0))
 
 # Sect. 3.2.1: peak active torques of the basic gait without the 60 N m limit, N m, in the
 # paper's sign convention (Figs. 9-11: hip flexion negative, knee flexion and ankle plantar
@@ -315,6 +332,15 @@ def reason(msg):
     cut = [i for i in (msg.find(" at t ="), msg.find(":")) if i > 0]
     msg = msg[: min(cut)] if cut else msg
     return re.sub(r"(\d+\.\d*?)0+\b", lambda m: m.group(1).rstrip("."), msg)
+
+
+def end_kind(run):
+    """How a walk ended, for counting ends: its status and reason() without the measured values
+    (numbers with three decimals or more, and their unit), e.g. "fell: hip height below 0.6 of
+    standing"."""
+    text = reason(run.get("message") or run["status"])
+    text = re.sub(r"\s*[-+]?\d+\.\d{3,}(?:e[-+]?\d+)?(?: ?(?:m/s|deg|m|s|N m|N))?(?=\s|$|[,;)])", "", text)
+    return f"{run['status']}: {' '.join(text.split())}"
 
 
 def short(msg, n=70):
@@ -563,6 +589,72 @@ def settled_section(rows, toe_offs):
     return out
 
 
+def run_starts(exp, args):
+    """The experiment from every start of the walking-start grid, walked as
+    walk_robustness.py walks them (its walk: `biped simulate --json` with the start's --set,
+    the file read for the flight figures and removed) on all CPUs: (the list of JSON
+    summaries, None) or (None, error)."""
+    config = os.path.join(ROOT, "configs", exp["name"] + ".yaml")
+    if not os.path.isfile(config):
+        return None, f"no config {os.path.relpath(config, ROOT)}"
+    speeds, angles = START_GRID_QUICK if args.quick else (START_SPEEDS, START_ANGLES)
+    starts = [walk_robustness.grid_start(v, g) for v in speeds for g in angles]
+    sets = list(args.set or []) + (["gait.cycles=1"] if args.quick else [])
+    try:
+        with tempfile.TemporaryDirectory() as tmp, \
+                concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as ex:
+            runs = list(ex.map(lambda st: walk_robustness.walk(args.biped, config, sets, st, tmp), starts))
+    except SystemExit as e:  # walk_robustness.walk exits 1 (no JSON) or 2 (bad input)
+        return None, f"biped simulate failed on a start (exit {e.code}; its message above)"
+    for (fields, _, _), d in zip(starts, runs):
+        d["_start"] = fields
+    return runs, None
+
+
+def starts_row(exp, runs, err):
+    """One row of the starts table: (experiment, starts walked, steps landed, how the others
+    ended, falls after a flight, the walked starts' means)."""
+    name = f"{exp['section']} {exp['name']}"
+    if runs is None:
+        return (name, f"not run: {err}", "—", "—", "—", "—")
+    n = len(runs)
+    walked = [d for d in runs if d["status"] == "walked"]
+    ended = [d for d in runs if d["status"] != "walked"]
+    landed = [len(landed_steps(d)) for d in runs]
+    landed_text = f"{np.mean(landed):.1f} (max {max(landed)})"
+    if ended:
+        counts = collections.Counter(end_kind(d) for d in ended)
+        how = "; ".join(f"{k} {v}" for k, v in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
+        where = collections.Counter(walk_robustness.first_long_flight(d)[1] for d in ended
+                                    if walk_robustness.first_long_flight(d)[0] is not None)
+        flights = (f"{sum(where.values())} of {len(ended)} (in a double support {where.get('double support', 0)}, "
+                   f"in a swing {where.get('swing', 0)})")
+    else:
+        how, flights = "—", "—"
+    if walked:
+        m = lambda k: float(np.mean([d[k] for d in walked if number(d.get(k))]))
+        means = (f"speed {m('mean_speed'):.3f} m/s, S {m('step_length'):.3f} m, T {m('step_time'):.3f} s, "
+                 f"E_m {m('E_m'):.2f} J/(kg m)")
+    else:
+        means = "—"
+    return (name, f"{len(walked)} of {n}", landed_text, how, flights, means)
+
+
+def starts_section(rows, quick):
+    speeds, angles = START_GRID_QUICK if quick else (START_SPEEDS, START_ANGLES)
+    grid = lambda v: ", ".join(f"{x:g}" for x in v)
+    out = ["## From 49 walking starts" if not quick else "## From the walking starts", "",
+           f"Each experiment again from every start of a grid of {len(speeds) * len(angles)} walking starts "
+           f"(`initial_state.walking.speed` {grid(speeds)} m/s × `stance_leg_angle` {grid(angles)}°; the "
+           "configs' own start is 1.25 m/s × 15°, the basic gait's 1.275 m/s × 15°), with its own settings "
+           "and cycles: how many walk all their cycles, the steps the starts land (mean, most), how the others "
+           f"end (the walker's status and message), how many of those ends came after a flight of "
+           f"{FLIGHT_NEGLIGIBLE_S:g} s or more and where it began, and the means over the starts that walked.", "",
+           md_table(("experiment", "walked all cycles", "steps landed", "how the others ended",
+                     f"ended after a flight ≥ {FLIGHT_NEGLIGIBLE_S:g} s", "walked starts: means"), rows), ""]
+    return out
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -575,6 +667,8 @@ def main(argv):
     ap.add_argument("--no-plots", action="store_true", help="do not call plot_gait.py")
     ap.add_argument("--no-settled", action="store_true",
                     help="do not run the level-ground experiments again from the basic gait's walk")
+    ap.add_argument("--no-starts", action="store_true",
+                    help="do not run every experiment again from the grid of 49 walking starts")
     args = ap.parse_args(argv)
     names = [e["name"] for e in EXPERIMENTS]
     chosen = EXPERIMENTS
@@ -623,6 +717,16 @@ def main(argv):
                     failed = True
                     print(f"reproduce: {exp['name']} from toe-off {k}: {err}", file=sys.stderr)
                 settled.append(settled_row(exp, k, times.get(k), run, err))
+    starts = None
+    if not args.no_starts:
+        starts = []
+        for exp in chosen:
+            print(f"reproduce: {exp['name']} from the grid of walking starts ...", file=sys.stderr, flush=True)
+            runs, err = run_starts(exp, args)
+            if runs is None:
+                failed = True
+                print(f"reproduce: {exp['name']} from the walking starts: {err}", file=sys.stderr)
+            starts.append(starts_row(exp, runs, err))
     peaks = None
     basic = next((r for e, r, _ in results if e["name"] == "basic_gait" and r is not None), None)
     if basic is not None:
@@ -641,6 +745,8 @@ def main(argv):
     text = report(results, peaks, wall, meta)
     if settled is not None:
         text = text.rstrip("\n") + "\n\n" + "\n".join(settled_section(settled, toe_offs))
+    if starts is not None:
+        text = text.rstrip("\n") + "\n\n" + "\n".join(starts_section(starts, args.quick))
     path = os.path.join(args.out, "reproduction.md")
     with open(path + ".tmp", "w") as f:
         f.write(text)

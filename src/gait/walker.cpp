@@ -57,7 +57,7 @@ std::string fall_check(const model::Model& m, const plant::PlantState& s, const 
   const double hip_h = q[model::kHipY] - m.ground.height_m(q[model::kHipX]);
   if (hip_h < w.fall_hip_height_fraction * standing_hip)
     return "hip height " + std::to_string(hip_h) + " m below " + std::to_string(w.fall_hip_height_fraction) +
-           " of standing";
+           " of its standing height " + std::to_string(standing_hip) + " m";
   if (std::fabs(q[model::kPhiTrunk]) > w.fall_trunk_angle_rad)
     return std::string("trunk ") + (q[model::kPhiTrunk] > 0 ? "backward" : "forward") + " past " +
            std::to_string(w.fall_trunk_angle_rad * 180.0 / M_PI) + " deg";
