@@ -245,6 +245,7 @@ controller:
                              # swing foot pass through the ground, as its linearization (foot in
                              # the air) does (false: it lands, as in the plant)
   replan_swing: false        # re-run App. B at every swing sample (the swing's end follows the body)
+  swing_without_reachable_contact: false   # not in the paper: swing on the previous plan when App. B cannot reach the heel contact (false: fell)
   swing_ends_at_rest: true   # the swing ends when a swing-foot point comes to rest in front of the
                              # stance foot (Sect. 2.1: "reaches zero velocity"); false: at its first
                              # touch-down there (a sliding brush then ends the step)

@@ -22,6 +22,11 @@ controller:
   # App. B re-run from the current CoM state at every swing sample: the swing's end follows
   # the body instead of a clock set at toe-off (the femur reference, from S, is unchanged)
   replan_swing: true
+  # A fall is the body's (DESIGN.md: a non-foot point at the ground, the hip too low, the
+  # trunk past its limit), not App. B's: where its pendulum cannot carry the CoM to the heel
+  # contact from a swing start, the swing goes on with the previous swing's planned T and
+  # the re-plan above (not in the paper, which does not say; README "Walking", session 11)
+  swing_without_reachable_contact: true
   push_off_min_horizon: 2    # samples: double support ends by the clock, its end point is held 2 ahead
   stance_force_limits: false            # as configs/basic_gait.yaml (session 4)
   relax_stance_ankle_at_toe_off: true   # as configs/basic_gait.yaml

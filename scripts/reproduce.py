@@ -488,6 +488,10 @@ def report(results, peaks, wall_s, meta):
         line = (f"- **{exp['name']}** (Sect. {exp['section']}, {exp['title']}): {run['status']} at "
                 f"t = {run['t_end']:.2f} s, {n} steps landed, {run.get('cycles', 0)} cycles; "
                 f"{run['_wall_s']:.1f} s wall; `{run['output']}`")
+        if run.get("unplanned_swings"):
+            u = run["unplanned_swings"]
+            line += (f"; {u} swing{'s' if u != 1 else ''} begun on the previous plan (App. B reached no heel "
+                     "contact: `controller.swing_without_reachable_contact`)")
         if run.get("message"):
             line += f". Message: {' '.join(str(run['message']).split())}"
         figs = [f"`{os.path.basename(p)}`" for p in run.get("_figures", [])]

@@ -65,7 +65,8 @@ std::string to_json(const config::RunConfig& c, const gait::WalkResult& r, const
   j += fmt::format("\"E_m_active\": {}, ", json::number(s.E_m_active_J_per_kg_m));
   j += fmt::format("\"work_positive\": {}, ", json::number(s.work.total_positive_J()));
   j += fmt::format("\"work_negative\": {}, ", json::number(s.work.total_negative_J()));
-  j += fmt::format("\"scuffs\": {}, \"brushes\": {}, ", json::integer(r.scuffs), json::integer(r.brushes));
+  j += fmt::format("\"scuffs\": {}, \"brushes\": {}, \"unplanned_swings\": {}, ", json::integer(r.scuffs),
+                   json::integer(r.brushes), json::integer(r.unplanned_swings));
   j += fmt::format("\"flights\": {}, \"flight_time\": {}, \"longest_flight\": {}, \"flights_detail\": [",
                    json::integer(s.flights.count()), json::number(s.flights.total_s), json::number(s.flights.longest_s));
   for (std::size_t i = 0; i < s.flights.phases.size(); ++i) {
@@ -130,6 +131,9 @@ std::string to_table(const config::RunConfig& c, const gait::WalkResult& r, cons
     t += fmt::format("  gait summary    none ({})\n", s.message);
   }
   t += flight_line(s.flights);
+  if (r.unplanned_swings > 0)
+    t += fmt::format("  unplanned       {} swing{} begun on the previous plan (App. B reached no heel contact)\n",
+                     r.unplanned_swings, r.unplanned_swings == 1 ? "" : "s");
   t += fmt::format("  CPU time        {:.2f} s (real-time factor {:.3f})\n", r.cpu_seconds, s.real_time_factor);
   t += fmt::format("  output          {}\n", output);
   return t;

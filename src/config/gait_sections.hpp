@@ -224,6 +224,10 @@ void visit(V& v, gait::ControllerSpec& c) {
           "at twice its planned duration; false: also when its planned duration is over");
   v.field("replan_swing", c.replan_swing_every_sample,
           "re-run App. B at every swing sample from the current CoM state (the swing's end follows the body)");
+  v.field("swing_without_reachable_contact", c.swing_without_reachable_contact,
+          "not in the paper: when App. B's pendulum cannot reach the heel contact for S at a swing start, swing "
+          "anyway with the previous swing's planned T (the body's dynamics decide whether it falls); false: the run "
+          "ends there as fell");
   v.section_fn("clearance", "swing-foot clearance limit (not in Table C2; gait_spec.hpp)", [&](auto& v) {
     v.field("height", c.clearance_m, Unit::kM, Range::non_negative(0.2), "heel and ball at least this high (m)");
     v.field("start_fraction", c.clearance_start_fraction, Unit::kNone, Range::between(0, 1),

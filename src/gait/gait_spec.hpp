@@ -159,6 +159,17 @@ struct ControllerSpec {
   // needed to reach the heel-contact angle, so the end point follows the body's actual
   // progress instead of a clock set at toe-off. The femur reference (from S) is unchanged.
   bool replan_swing_every_sample = false;
+  // What a swing does when App. B has no answer at its start (the paper does not say): the
+  // heel-contact posture for S exists, but the pendulum from the actual CoM state does not
+  // reach it within App. B's range of T (too slow: it stops and falls back before the top, or
+  // it is already past it). false: the run ends there as "fell" ("no heel contact
+  // reachable"), a prediction of the pendulum, not a fall of the body. true (not in the
+  // paper): the swing begins anyway, with that posture's femur reference and the previous
+  // swing's planned T (the per-sample re-plan takes over once App. B answers), and the body's
+  // own dynamics and the fall criteria decide — the paper reports such walks by what the body
+  // did (Sect. 3.3.1: the upright model on r = 0.2 falls backwards). The first swing of a run
+  // has no previous plan and ends the run either way.
+  bool swing_without_reachable_contact = false;
   // P_min in double support: its end is the planned double-support time (a clock, not an
   // event), so its end point can be placed exactly there; min_horizon holds an end point
   // P_min samples ahead, which in the last samples of double support asks for the push-off

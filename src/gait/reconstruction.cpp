@@ -428,6 +428,7 @@ Reconstruction reconstruct_step_time(const model::Model& model, const SwingStart
     if (settings.describe_failures) out.message = kWhere + req() + ": " + out.message;
     return out;
   }
+  out.contact_posture_found = true;
   const double target = out.theta_contact_rad;
   const PendulumSetup ps = pendulum_setup(model, start);
   const double k = ps.k, h = settings.pendulum_step_s;

@@ -145,6 +145,9 @@ struct Reconstruction {
   double step_time_s = 0.0;             // T
   double push_off_speed_m_per_s = 0.0;  // V_TO (horizontal)
   double swing_thigh_rad = 0.0;         // φ of the swing thigh at HC: Table C2's "swing femur" reference
+  // reconstruct_step_time: the heel-contact posture for S was found (swing_thigh_rad, q_contact
+  // are valid), so a failure (!ok) is the pendulum's: its CoM does not reach θ_HC in range
+  bool contact_posture_found = false;
   double stance_thigh_rad = 0.0;        // φ of the stance thigh at HC
   model::VecQd q_contact = model::VecQd::Zero();  // full configuration at HC
   Eigen::Vector2d com_contact_m = Eigen::Vector2d::Zero();  // model::com_position(q_contact)

@@ -68,6 +68,9 @@ struct WalkResult {
   int cycles_completed = 0;
   int scuffs = 0;  // swing-foot touch-downs behind the stance foot (no heel contact)
   int brushes = 0; // swing_ends_at_rest: touch-downs in front of it that did not end the swing
+  // swing_without_reachable_contact: swings begun on the previous plan because App. B's
+  // pendulum could not reach the heel contact from their start
+  int unplanned_swings = 0;
   plant::Trajectory trajectory;
   std::vector<StepRecord> steps;
   std::vector<SampleRecord> samples;

@@ -69,6 +69,7 @@ void write_walk(Group& run, const gait::WalkResult& r, const gait::GaitSummary& 
   sum.write_attr_int64("cycles_completed", r.cycles_completed);
   sum.write_attr_int64("cycles_measured", s.cycles_measured);
   sum.write_attr_int64("scuffs", r.scuffs);
+  sum.write_attr_int64("unplanned_swings", r.unplanned_swings);
   sum.write_attr_double("mean_speed", s.mean_speed_m_per_s);
   sum.write_attr_double("step_length", s.step_length_m);
   sum.write_attr_double("step_length_right", s.step_length_right_m);

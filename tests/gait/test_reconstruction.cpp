@@ -284,6 +284,12 @@ TEST(ReconstructionFailure, ImpossibleRequestsAreStatuses) {
   const gait::Reconstruction slow = gait::reconstruct_step_time(m, st, ps, 0.75, 0.05);
   EXPECT_FALSE(slow.ok);
   EXPECT_NE(slow.message.find("does not reach"), std::string::npos) << slow.message;
+  // ... although its heel-contact posture exists (the same as at a speed that reaches it)
+  const gait::Reconstruction fast = gait::reconstruct_step_time(m, st, ps, 0.75, 1.25);
+  ASSERT_TRUE(fast.ok);
+  EXPECT_TRUE(slow.contact_posture_found && fast.contact_posture_found);
+  EXPECT_EQ(slow.swing_thigh_rad, fast.swing_thigh_rad);
+  EXPECT_FALSE(rt.contact_posture_found);  // out of reach: no posture
   // a step so short that the CoM is already past its heel-contact angle at push-off
   gait::SwingStart ahead = st;
   ahead.com_m.x() = st.ankle_m.x() + 0.3;

@@ -192,3 +192,33 @@ TEST(GaitWalk, StanceMoveSuppressionReplacesTheStanceLegsLambdaInTheSwingOnly) {
 
 }  // namespace
 }  // namespace biped
+
+// controller.swing_without_reachable_contact: on r = 0.2 with the trunk upright (Sect. 3.3.1)
+// App. B's pendulum cannot carry the CoM to its heel contact from the second swing start.
+// Without the option (the code's default) the run ends there as "fell: no heel contact
+// reachable"; with it (the config's) the swing begins on the previous swing's planned T
+// (copied, so bit-equal) and the run goes on until the body itself meets a fall criterion or
+// walks.
+TEST(GaitWalk, SwingWithoutReachableContactGoesOnOnThePreviousPlan) {
+  config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/uphill_r02_upright.yaml");
+  EXPECT_TRUE(c.controller.qdmc.swing_without_reachable_contact);
+  c.controller.qdmc.swing_without_reachable_contact = false;
+  const gait::WalkResult stop = walk_for(c, 4.0);
+  ASSERT_EQ(stop.status, "fell");
+  EXPECT_EQ(stop.message.rfind("no heel contact reachable", 0), 0u) << stop.message;
+  EXPECT_EQ(stop.unplanned_swings, 0);
+  c.controller.qdmc.swing_without_reachable_contact = true;
+  const gait::WalkResult on = walk_for(c, 4.0);
+  EXPECT_GE(on.unplanned_swings, 1);
+  EXPECT_GT(on.t_end_s, stop.t_end_s + 0.1);
+  int copied = 0;
+  for (std::size_t k = 1; k < on.steps.size(); ++k)
+    copied += on.steps[k].planned_step_time_s == on.steps[k - 1].planned_step_time_s;
+  EXPECT_EQ(copied, on.unplanned_swings);
+  // the two runs are the same walk up to the swing start where the default one stopped
+  ASSERT_GE(on.steps.size(), stop.steps.size());
+  for (std::size_t k = 0; k < stop.steps.size(); ++k)
+    EXPECT_EQ(on.steps[k].t_toe_off_s, stop.steps[k].t_toe_off_s) << k;
+  std::printf("default: %s at %.2f s; with the option: %s at %.2f s (%d unplanned swings): %s\n", stop.status.c_str(),
+              stop.t_end_s, on.status.c_str(), on.t_end_s, on.unplanned_swings, on.message.c_str());
+}
