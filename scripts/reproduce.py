@@ -607,7 +607,8 @@ def run_starts(exp, args):
     try:
         with tempfile.TemporaryDirectory() as tmp, \
                 concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as ex:
-            runs = list(ex.map(lambda st: walk_robustness.walk(args.biped, config, sets, st, tmp), starts))
+            runs = list(ex.map(lambda st: walk_robustness.walk(args.biped, config, sets, st, tmp,
+                                                               inspect=fall_direction), starts))
     except SystemExit as e:  # walk_robustness.walk exits 1 (no JSON) or 2 (bad input)
         return None, f"biped simulate failed on a start (exit {e.code}; its message above)"
     for (fields, _, _), d in zip(starts, runs):
@@ -615,12 +616,20 @@ def run_starts(exp, args):
     return runs, None
 
 
+def fall_direction(run, h5path):
+    """For a walk that did not walk: "backwards" or "forwards" by falls_backwards; None else."""
+    if run["status"] == "walked":
+        return None
+    return "backwards" if falls_backwards(h5path)[0] else "forwards"
+
+
 def starts_row(exp, runs, err):
     """One row of the starts table: (experiment, starts walked, steps landed, how the others
-    ended, falls after a flight, the walked starts' means)."""
+    ended, how many of them fell backwards (falls_backwards, through fall_direction), falls after
+    a flight, the walked starts' means)."""
     name = f"{exp['section']} {exp['name']}"
     if runs is None:
-        return (name, f"not run: {err}", "—", "—", "—", "—")
+        return (name, f"not run: {err}", "—", "—", "—", "—", "—")
     n = len(runs)
     walked = [d for d in runs if d["status"] == "walked"]
     ended = [d for d in runs if d["status"] != "walked"]
@@ -633,15 +642,16 @@ def starts_row(exp, runs, err):
                                     if walk_robustness.first_long_flight(d)[0] is not None)
         flights = (f"{sum(where.values())} of {len(ended)} (in a double support {where.get('double support', 0)}, "
                    f"in a swing {where.get('swing', 0)})")
+        backwards = f"{sum(d.get('_inspect') == 'backwards' for d in ended)} of {len(ended)}"
     else:
-        how, flights = "—", "—"
+        how, flights, backwards = "—", "—", "—"
     if walked:
         m = lambda k: float(np.mean([d[k] for d in walked if number(d.get(k))]))
         means = (f"speed {m('mean_speed'):.3f} m/s, S {m('step_length'):.3f} m, T {m('step_time'):.3f} s, "
                  f"E_m {m('E_m'):.2f} J/(kg m)")
     else:
         means = "—"
-    return (name, f"{len(walked)} of {n}", landed_text, how, flights, means)
+    return (name, f"{len(walked)} of {n}", landed_text, how, backwards, flights, means)
 
 
 def starts_section(rows, quick):
@@ -652,9 +662,11 @@ def starts_section(rows, quick):
            f"(`initial_state.walking.speed` {grid(speeds)} m/s × `stance_leg_angle` {grid(angles)}°; the "
            "configs' own start is 1.25 m/s × 15°, the basic gait's 1.275 m/s × 15°), with its own settings "
            "and cycles: how many walk all their cycles, the steps the starts land (mean, most), how the others "
-           f"end (the walker's status and message), how many of those ends came after a flight of "
+           "end (the walker's status and message), how many of them fell backwards (the CoM moving back over "
+           "the last 0.2 s, or the trunk past 30° backwards, at the end), how many of those ends came after a "
+           "flight of "
            f"{FLIGHT_NEGLIGIBLE_S:g} s or more and where it began, and the means over the starts that walked.", "",
-           md_table(("experiment", "walked all cycles", "steps landed", "how the others ended",
+           md_table(("experiment", "walked all cycles", "steps landed", "how the others ended", "fell backwards",
                      f"ended after a flight ≥ {FLIGHT_NEGLIGIBLE_S:g} s", "walked starts: means"), rows), ""]
     return out
 

@@ -210,7 +210,10 @@ def toe_off_list(text):
     return out
 
 
-def walk(biped, config, sets, start, workdir):
+def walk(biped, config, sets, start, workdir, inspect=None):
+    """One start: biped simulate's JSON summary, with the flight figures read from its file
+    (then removed); inspect(summary, file), when given, is called before the removal and its
+    answer kept as summary["_inspect"] (scripts/reproduce.py: which way a fall went)."""
     fields, start_sets, name = start
     out = os.path.join(workdir, "walk_" + "_".join(str(v) for v in fields.values()) + ".h5")
     cmd = [biped, "simulate", config, "--json", "-o", out]
@@ -228,6 +231,8 @@ def walk(biped, config, sets, start, workdir):
     if os.path.exists(out):
         d["_swing_flight_knee"] = swing_flight_knee(d, out)
         d["_push_off_launch"] = push_off_launch(d, out)
+        if inspect is not None:
+            d["_inspect"] = inspect(d, out)
         os.remove(out)
     return d
 

@@ -135,18 +135,20 @@ class Statuses(unittest.TestCase):
         w = walked(mean_speed=1.0, step_length=0.7, step_time=0.5, E_m=2.0)
         steps = [step("left", 0.0, 0.45, 0.74, 1.25), step("right", 0.62, 1.1, 0.7, 1.2), step("left", 1.3, 0.0, 0.0, 1.1)]
         launched = walked(status="fell", message="no heel contact reachable from the swing start at t = 1.4 s: V 0.7",
-                          steps_detail=steps, flights_detail=[{"t_start": 0.60, "duration": 0.2}])
+                          steps_detail=steps, flights_detail=[{"t_start": 0.60, "duration": 0.2}], _inspect="backwards")
         trunk = walked(status="fell", message="trunk forward past 60.000000 deg", steps_detail=steps[:1],
-                       flights_detail=[{"t_start": 0.3, "duration": 0.01}])
+                       flights_detail=[{"t_start": 0.3, "duration": 0.01}], _inspect="forwards")
         row = R.starts_row(EXP, [w, launched, trunk], None)
         self.assertEqual(row[0], "3.1 basic_gait")
         self.assertEqual(row[1], "1 of 3")
         self.assertEqual(row[2], f"{(8 + 2 + 1) / 3:.1f} (max 8)")
         self.assertEqual(row[3], "fell: no heel contact reachable from the swing start 1; fell: trunk forward past 60 deg 1")
-        self.assertEqual(row[4], "1 of 2 (in a double support 1, in a swing 0)")
-        self.assertEqual(row[5], "speed 1.000 m/s, S 0.700 m, T 0.500 s, E_m 2.00 J/(kg m)")
+        self.assertEqual(row[4], "1 of 2")  # fell backwards
+        self.assertEqual(row[5], "1 of 2 (in a double support 1, in a swing 0)")
+        self.assertEqual(row[6], "speed 1.000 m/s, S 0.700 m, T 0.500 s, E_m 2.00 J/(kg m)")
         none = R.starts_row(EXP, [launched, launched], None)
-        self.assertEqual((none[1], none[3], none[5]), ("0 of 2", "fell: no heel contact reachable from the swing start 2", "—"))
+        self.assertEqual((none[1], none[3], none[4], none[6]),
+                         ("0 of 2", "fell: no heel contact reachable from the swing start 2", "2 of 2", "—"))
         self.assertEqual(R.starts_row(EXP, None, "no config configs/x.yaml")[1], "not run: no config configs/x.yaml")
 
     def test_report_table_is_markdown(self):
@@ -192,7 +194,7 @@ class QuickRun(unittest.TestCase):
             rows = [l for l in text.splitlines() if l.startswith("| 3.") and " of 2 |" in l]
             self.assertEqual([r.split(" | ")[0] for r in rows], ["| 3.1 basic_gait", "| 3.2.1 torque_limits_60"], text)
             for r in rows:
-                self.assertEqual(r.count(" | "), 5, r)
+                self.assertEqual(r.count(" | "), 6, r)
             # the basic gait walks its one cycle from both quick starts (as its own start does)
             self.assertIn("| 3.1 basic_gait | 2 of 2 |", text)
 
