@@ -88,10 +88,11 @@ if(BIPED_BUILD_TESTS)
   # the figure script on a walking and a passive run (skips without Debian's numpy/h5py/matplotlib)
   add_test(NAME ScriptPlotGait COMMAND bash ${CMAKE_SOURCE_DIR}/tests/scripts/test_plot_gait.sh)
   set_tests_properties(ScriptPlotGait PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 300)
-  # scripts/reproduce.py: the report's statuses, and a quick run of two experiments (about 5 s;
-  # skips without Debian's numpy/h5py)
+  # scripts/reproduce.py: the report's statuses, and quick runs of two experiments, from their
+  # start, the settled walk and two walking starts (about 11 s; under the sanitizers about a
+  # minute, hence the timeout; skips without Debian's numpy/h5py)
   add_test(NAME ScriptReproduce COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_reproduce.py)
-  set_tests_properties(ScriptReproduce PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 120
+  set_tests_properties(ScriptReproduce PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 300
                        SKIP_RETURN_CODE 77)
   add_test(NAME ScriptWalkRobustness COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_walk_robustness.py)
   set_tests_properties(ScriptWalkRobustness PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 120)

@@ -165,9 +165,11 @@ class Statuses(unittest.TestCase):
                 self.assertEqual(line.count(" | "), 5, line)
 
 
-def quick_report(only, d):
-    """reproduce.py --quick --only ONLY into folder d: (exit code, reproduction.md's text)."""
-    rc = R.main(["--biped", os.environ["BIPED_BINARY"], "--quick", "--only", only, "--out", d])
+def quick_report(only, d, *extra):
+    """reproduce.py --quick --only ONLY [EXTRA ...] into folder d: (exit code, reproduction.md's
+    text). Each test asks only for the sections it checks (--no-starts, --no-settled): under the
+    sanitizers (scripts/test_sanitized.sh) every walk is several times slower."""
+    rc = R.main(["--biped", os.environ["BIPED_BINARY"], "--quick", "--only", only, "--out", d, *extra])
     with open(os.path.join(d, "reproduction.md")) as f:
         return rc, f.read()
 
@@ -176,7 +178,7 @@ def quick_report(only, d):
 class QuickRun(unittest.TestCase):
     def test_two_experiments(self):
         with tempfile.TemporaryDirectory() as d:
-            rc, text = quick_report("basic_gait,uphill_r02_upright", d)
+            rc, text = quick_report("basic_gait,uphill_r02_upright", d, "--no-starts")
             self.assertEqual(rc, 0)
             self.assertIn("**Quick mode**", text)
             for q in EXP["quantities"]:
@@ -188,11 +190,11 @@ class QuickRun(unittest.TestCase):
     def test_walking_starts(self):
         # every chosen experiment again from the quick grid of walking starts: one row each
         with tempfile.TemporaryDirectory() as d:
-            rc, text = quick_report("basic_gait,torque_limits_60", d)
+            rc, text = quick_report("basic_gait,asymmetric", d, "--no-settled")
             self.assertEqual(rc, 0)
             self.assertIn("## From the walking starts", text)
             rows = [l for l in text.splitlines() if l.startswith("| 3.") and " of 2 |" in l]
-            self.assertEqual([r.split(" | ")[0] for r in rows], ["| 3.1 basic_gait", "| 3.2.1 torque_limits_60"], text)
+            self.assertEqual([r.split(" | ")[0] for r in rows], ["| 3.1 basic_gait", "| 3.3.2 asymmetric"], text)
             for r in rows:
                 self.assertEqual(r.count(" | "), 6, r)
             # the basic gait walks its one cycle from both quick starts (as its own start does)
@@ -201,7 +203,7 @@ class QuickRun(unittest.TestCase):
     def test_settled_start(self):
         # the level-ground experiment again from the basic gait's walk, at its toe-offs 2 and 3
         with tempfile.TemporaryDirectory() as d:
-            rc, text = quick_report("basic_gait,asymmetric", d)
+            rc, text = quick_report("basic_gait,asymmetric", d, "--no-starts")
             self.assertEqual(rc, 0)
             self.assertIn("## From the basic gait's settled walk", text)
             rows = [l for l in text.splitlines() if l.startswith("| 3.3.2 asymmetric | ") and "stance)" in l]
