@@ -504,16 +504,24 @@ def report(results, peaks, wall_s, meta):
 
 # ---- running -------------------------------------------------------------------------------
 
-def run_experiment(exp, args, extra_sets=(), stem=None, plots=True):
+def experiment_config(exp):
+    """(configs/<name>.yaml, None), or (None, why not) when there is no such file."""
     config = os.path.join(ROOT, "configs", exp["name"] + ".yaml")
+    return (config, None) if os.path.isfile(config) else (None, f"no config {os.path.relpath(config, ROOT)}")
+
+
+def experiment_sets(args, extra_sets=()):
+    """The --set overrides of every walk: the command line's, then extra_sets, then --quick's one cycle."""
+    return list(args.set or []) + list(extra_sets) + (["gait.cycles=1"] if args.quick else [])
+
+
+def run_experiment(exp, args, extra_sets=(), stem=None, plots=True):
+    config, err = experiment_config(exp)
+    if config is None:
+        return None, err
     out_h5 = os.path.join(args.out, (stem or exp["name"]) + ".h5")
-    if not os.path.isfile(config):
-        return None, f"no config {os.path.relpath(config, ROOT)}"
     cmd = [args.biped, "simulate", config, "--json", "-o", out_h5]
-    sets = list(args.set or []) + list(extra_sets)
-    if args.quick:
-        sets.append("gait.cycles=1")
-    for s in sets:
+    for s in experiment_sets(args, extra_sets):
         cmd += ["--set", s]
     t0 = time.monotonic()
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
@@ -598,12 +606,12 @@ def run_starts(exp, args):
     walk_robustness.py walks them (its walk: `biped simulate --json` with the start's --set,
     the file read for the flight figures and removed) on all CPUs: (the list of JSON
     summaries, None) or (None, error)."""
-    config = os.path.join(ROOT, "configs", exp["name"] + ".yaml")
-    if not os.path.isfile(config):
-        return None, f"no config {os.path.relpath(config, ROOT)}"
+    config, err = experiment_config(exp)
+    if config is None:
+        return None, err
     speeds, angles = START_GRID_QUICK if args.quick else (START_SPEEDS, START_ANGLES)
     starts = [walk_robustness.grid_start(v, g) for v in speeds for g in angles]
-    sets = list(args.set or []) + (["gait.cycles=1"] if args.quick else [])
+    sets = experiment_sets(args)
     try:
         with tempfile.TemporaryDirectory() as tmp, \
                 concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as ex:
@@ -611,8 +619,6 @@ def run_starts(exp, args):
                                                                inspect=fall_direction), starts))
     except SystemExit as e:  # walk_robustness.walk exits 1 (no JSON) or 2 (bad input)
         return None, f"biped simulate failed on a start (exit {e.code}; its message above)"
-    for (fields, _, _), d in zip(starts, runs):
-        d["_start"] = fields
     return runs, None
 
 
@@ -638,8 +644,8 @@ def starts_row(exp, runs, err):
     if ended:
         counts = collections.Counter(end_kind(d) for d in ended)
         how = "; ".join(f"{k} {v}" for k, v in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
-        where = collections.Counter(walk_robustness.first_long_flight(d)[1] for d in ended
-                                    if walk_robustness.first_long_flight(d)[0] is not None)
+        first = [walk_robustness.first_long_flight(d) for d in ended]
+        where = collections.Counter(place for t, place in first if t is not None)
         flights = (f"{sum(where.values())} of {len(ended)} (in a double support {where.get('double support', 0)}, "
                    f"in a swing {where.get('swing', 0)})")
         backwards = f"{sum(d.get('_inspect') == 'backwards' for d in ended)} of {len(ended)}"
@@ -657,8 +663,9 @@ def starts_row(exp, runs, err):
 def starts_section(rows, quick):
     speeds, angles = START_GRID_QUICK if quick else (START_SPEEDS, START_ANGLES)
     grid = lambda v: ", ".join(f"{x:g}" for x in v)
-    out = ["## From 49 walking starts" if not quick else "## From the walking starts", "",
-           f"Each experiment again from every start of a grid of {len(speeds) * len(angles)} walking starts "
+    n = len(speeds) * len(angles)
+    out = [f"## From {n} walking starts" if not quick else "## From the walking starts", "",
+           f"Each experiment again from every start of a grid of {n} walking starts "
            f"(`initial_state.walking.speed` {grid(speeds)} m/s × `stance_leg_angle` {grid(angles)}°; the "
            "configs' own start is 1.25 m/s × 15°, the basic gait's 1.275 m/s × 15°), with its own settings "
            "and cycles: how many walk all their cycles, the steps the starts land (mean, most), how the others "

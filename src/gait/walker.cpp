@@ -169,8 +169,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     step.swing_side = swing;
     step.t_toe_off_s = st.s.t_s;
     step.push_off_speed_m_per_s = ss.com_vx_m_per_s;
-    if (!r.ok && ctrl.swing_without_reachable_contact && r.contact_posture_found && !res.steps.empty() &&
-        res.steps.back().planned_step_time_s > 0.0) {
+    if (!r.ok && ctrl.swing_without_reachable_contact && r.contact_posture_found && !res.steps.empty()) {
       r.step_time_s = res.steps.back().planned_step_time_s;  // the previous plan; the re-plan takes over
       r.ok = true;
       ++res.unplanned_swings;
