@@ -16,6 +16,11 @@
 #   ScriptKillTrial   the sweep killed 20 times (scripts/kill_trial.sh; minutes under ASan)
 #   ScriptStrideMap   scripts/stride_map.py's 49 walks at tolerance 1e-10 (minutes under ASan;
 #                     the perturbed start it asks for is WalkStart.ConfigPerturbsTheRecordedStart)
+#   ScriptWalkRobustness  walk_robustness.py's Python around `biped simulate --set` starts
+#                     (49 s under ASan; the CLI's runs with --set are SimulateCli.*)
+#   BenchCli.AgainstABaseline  six timed walks against baselines (68 s under ASan, where the
+#                     timing means nothing; the bench command's report is BenchCli.JsonReport*
+#                     and BenchCli.TableNames*)
 # LinearizeAutodiff.DoesNotAllocate skips itself under ASan: it reads glibc's mallinfo2(),
 # which does not see ASan's allocator (its own probe would see 0 bytes).
 # The allocation-counting tests run as they are: test_qp.cpp's global operator new/delete
