@@ -39,6 +39,12 @@ the mode grows. --growth N walks N steps on from a perturbation of the hip's for
 +eps and -eps and prints, per step, half the difference of the heel-contact times and of the
 posture at the next toe-off (while the toe-offs coincide).
 
+It also prints the largest QP condition (/runs/0/samples/qp_condition) met before the
+stride's end in any of its walks, and when. The QP's solution carries rounding of about
+condition x 2.2e-16 relative; from about 1e10 on that can exceed a perturbation's effect, and
+the differences then hit a floor (the walks differ by the same amount whatever eps is): the
+check fails there for that reason, not because of a kink.
+
 Prints the multipliers (largest modulus first), how many lie outside the unit circle, the
 dominant eigenvector's largest components, the check, and the --trace and --growth tables;
 --json prints one object. Exit status 2 for bad arguments, 1 if biped could not be run or the
@@ -53,6 +59,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import threading
 
 import h5py
 import numpy as np
@@ -72,6 +79,11 @@ MIRROR = np.array([0, 1, 5, 6, 7, 2, 3, 4, 8, 9, 10, 14, 15, 16, 11, 12, 13, 20,
 SCALE = np.array([1.0] * (NQ - 1) + [10.0] * NQ + [100.0] * NU)
 # config units of initial_state.recorded.dq / dqdot: m, m, then deg (deg/s) for the angles
 TO_CONFIG = np.array([1.0, 1.0] + [180.0 / math.pi] * 7)
+
+
+# a QP condition from which its solution's rounding (cond x 2.2e-16 relative) reaches the size
+# of a perturbation's effect (README "Walking": the floor at toe-offs 4, 5, 12 and 13)
+NOISY_CONDITION = 1e10
 
 
 class StrideMapError(Exception):
@@ -120,6 +132,22 @@ class Walker:
         self.t_toe_off = float(t[args.toe_off - 1])
         self.count = 0
         self._ids = itertools.count(1)  # file names, unique across the pool's threads
+        self._lock = threading.Lock()
+        self.worst_condition = (float("nan"), float("nan"))  # (cond, t_s) over the walks' strides
+
+    def _note_condition(self, g, t_end):
+        """Keeps the largest QP condition (/runs/0/samples/qp_condition) of the samples before
+        t_end: the map's differences carry the QP's rounding, about cond x 1e-16 relative."""
+        if "samples/qp_condition" not in g:
+            return
+        t = g["samples/time"][:]
+        c = g["samples/qp_condition"][:][t < t_end - 1e-9]
+        if len(c) == 0 or not np.any(np.isfinite(c)):
+            return
+        i = int(np.nanargmax(c))
+        with self._lock:
+            if not (self.worst_condition[0] >= c[i]):
+                self.worst_condition = (float(c[i]), float(t[i]))
 
     def walk(self, dz, steps, trace=False):
         """Heel-contact times, toe-off times and z at each toe-off (from 0) of the walk from the
@@ -145,6 +173,7 @@ class Walker:
                 hc = g["steps/t_heel_contact"][:]
                 n = min(len(to), steps + 1)
                 z = [state_at(g, to[k]) for k in range(n)]
+                self._note_condition(g, to[n - 1] if n == steps + 1 else math.inf)
                 if trace:
                     tr = {"time": g["time"][:], "q": g["q"][:], "planned_T": g["steps/planned_step_time"][:],
                           "swing_side": g["steps/swing_side"][:]}
@@ -288,6 +317,7 @@ def main(argv=None):
                         row["posture_difference"] = float(0.5 * np.linalg.norm((zp[k + 1] - zm[k + 1])[:NQ - 1]))
                     growth.append(row)
             walks = w.count
+            worst = w.worst_condition
     except StrideMapError as e:
         print(f"stride_map.py: {e}", file=sys.stderr)
         return 1
@@ -299,7 +329,8 @@ def main(argv=None):
            "dominant_eigenvector": {NAMES[i]: float(vr[i]) for i in top},
            "dominant_eigenvector_si": [float(x) for x in vr * SCALE],
            "jacobian_scaled": [[float(x) for x in row] for row in J[np.ix_(keep, keep)]],
-           "eigenpair_check": check, "growth": growth, "trace": trace}
+           "eigenpair_check": check, "growth": growth, "trace": trace,
+           "worst_qp_condition": {"value": worst[0], "t_s": worst[1]}}
     if args.json:
         print(json.dumps(res, indent=1))
         return 0
@@ -314,6 +345,10 @@ def main(argv=None):
           ", ".join(f"{NAMES[i]} {vr[i]:+.3f}" for i in top))
     print("  eigenpair check: " + (f"{check:.2g} (relative error along the eigenvector)" if check is not None
                                    else "complex pair, not checked"))
+    if math.isfinite(worst[0]):
+        print(f"  worst QP condition in the stride's walks: {worst[0]:.2g} at t = {worst[1]:.3f} s" +
+              (f" (rounding in the QP's solution, about {worst[0] * 2.2e-16:.0e} relative, may be above the "
+               "perturbation's effect: a failed check can be this floor)" if worst[0] >= NOISY_CONDITION else ""))
     if trace:
         print("  along the dominant eigenvector, per unit: posture difference (m, rad) and the swing foot's angle in it")
         print("    step  T (s)  plan T   at toe-off      at TO + plan T   before heel contact   at the next toe-off")

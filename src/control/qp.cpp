@@ -122,6 +122,11 @@ bool QpWorkspace::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H, int n) {
     X(j, j) = xjj;
     X.col(j).tail(n - j - 1).setZero();
   }
+  // κ_F = (‖U‖_F ‖U⁻¹‖_F)²: cond₂(U) ≤ ‖U‖_F ‖U⁻¹‖_F ≤ n cond₂(U) and cond₂(H) = cond₂(U)², so
+  // cond₂(H) ≤ κ_F ≤ n² cond₂(H); O(n²) beside the factorization's O(n³)
+  double u2 = 0.0;
+  for (int j = 0; j < n; ++j) u2 += U.col(j).head(j + 1).squaredNorm();  // U's upper triangle only
+  condition_ = u2 * X.squaredNorm();                                    // X is zero below its diagonal
   return true;
 }
 
@@ -291,6 +296,7 @@ QpResult QpWorkspace::solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
     factor_n_ = n;
   }
   res.factorization_reused = reuse;
+  res.condition_estimate = condition_;
   auto J = J_.topLeftCorner(n, n);
   J = J0_.topLeftCorner(n, n);
   tmp_.head(n).noalias() = J.transpose() * g;

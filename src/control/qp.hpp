@@ -104,6 +104,10 @@ struct QpResult {
   int active_count = 0;       // size of the final active set
   int warm_start_active = 0;  // constraints taken over from the previous active set
   bool factorization_reused = false;
+  // Condition of H as (‖U‖_F ‖U⁻¹‖_F)² from its Cholesky factor H = UᵀU: between cond₂(H) and
+  // n² cond₂(H) (NaN until H is factorized). The solution's relative error from rounding
+  // grows with cond₂(H)·ε, ε = 2.2e-16: near 1e12 and above, digits of x are rounding.
+  double condition_estimate = std::numeric_limits<double>::quiet_NaN();
   double objective = std::numeric_limits<double>::quiet_NaN();  // ½xᵀHx − gᵀx
   // Scaled KKT residuals of the returned point (NaN when not computed).
   double stationarity = std::numeric_limits<double>::quiet_NaN();
@@ -167,6 +171,7 @@ class QpWorkspace {
   int n_ = 0, m_ = 0, q_ = 0;
   bool have_factor_ = false;
   int factor_n_ = 0;
+  double condition_ = std::numeric_limits<double>::quiet_NaN();  // of the factorized H
   bool warm_valid_ = false;
 
   Eigen::MatrixXd H_prev_;  // copy of the factorized H (reuse detection)

@@ -32,7 +32,8 @@ const char* to_string(SampleStatus status) {
 SuccessiveQdmc::SuccessiveQdmc(ControlledPlant& plant, int P_max, QdmcSettings settings)
     : plant_(plant), P_max_(P_max),
       solver_(plant.num_inputs(), plant.num_outputs(), P_max, std::move(settings)),
-      zoh_(plant.num_states(), plant.num_inputs()) {
+      zoh_(plant.num_states(), plant.num_inputs()),
+      eig_(plant.num_states() > 0 ? plant.num_states() : 1) {
   const int nx = plant.num_states(), nu = plant.num_inputs(), ny = plant.num_outputs();
   if (nx < 1)
     throw std::invalid_argument("SuccessiveQdmc: plant has nx = " + std::to_string(nx) +
@@ -107,6 +108,8 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
       return res;
     }
     if (!along) step_responses(Phi_, Gamma_, C_, Pe, S_.leftCols(nu * Pe), W_, W_next_);
+    eig_.compute(A_c_, /*computeEigenvectors=*/false);
+    if (eig_.info() == Eigen::Success) res.linear_growth_per_s = eig_.eigenvalues().real().maxCoeff();
   }
   const auto t2 = Clock::now();
   res.times.step_response_s = seconds(t1, t2);

@@ -22,6 +22,8 @@
 // Memory: the scratch state is cloned on the first call (the warm-up); afterwards a sample
 // allocates nothing in this layer or in QdmcSolver (the plant's advance/linearize may).
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <limits>
 #include <memory>
 
 #include "control/controlled_plant.hpp"
@@ -59,6 +61,10 @@ struct SampleResult {
   int free_response_samples = 0;  // samples of y* computed (< P_eff when advance failed)
   bool limits_dropped = false;    // the QP was infeasible and was solved again without output limits
   bool free_response_reused = false;  // y* from the previous prediction (set_free_response_refresh)
+  // The fastest mode of the linearization at x(k): max Re λ(A_c), 1/s (NaN for kNonlinear
+  // step responses or when the eigenvalues do not converge). A mode at σ > 0 grows e^{σ P Δt}
+  // over the horizon, and with it the step responses S_i and the QP's condition.
+  double linear_growth_per_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 // How the step responses S_i are obtained (step 2).
@@ -169,6 +175,7 @@ class SuccessiveQdmc {
   int P_max_;
   QdmcSolver solver_;
   ZohDiscretizer zoh_;
+  Eigen::EigenSolver<Eigen::MatrixXd> eig_;  // sized in the constructor: compute() does not allocate
   int P_eff_ = 0;
   Eigen::MatrixXd A_c_, B_c_, C_, Phi_, Gamma_, W_, W_next_;
   Eigen::MatrixXd S_;       // ny × (nu·P_max)

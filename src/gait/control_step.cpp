@@ -131,6 +131,8 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   rec.qp_status = static_cast<int>(sr.limits_dropped ? control::QpStatus::Infeasible : sr.qdmc.status);
   rec.qp_iterations = sr.qdmc.qp.iterations;
   rec.qp_active = sr.qdmc.qp.active_count;
+  rec.qp_condition = sr.qdmc.qp.condition_estimate;
+  rec.linear_growth_per_s = sr.linear_growth_per_s;
   rec.sample_status = static_cast<int>(sr.status);
   if (std::getenv("BIPED_DEBUG")) {
     Eigen::VectorXd y(kMaxOutputs);

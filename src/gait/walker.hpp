@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 // Walking: the phase machine of Sects. 2.2 and 2.4 driving the QDMC global controller.
 //
 //   swing ──(swing foot touches down: heel contact, HC)──▶ landing
@@ -55,6 +56,8 @@ struct SampleRecord {
   int qp_iterations = 0;
   int qp_active = 0;      // constraints active at the QP's solution (limits of Eqs. 15–18)
   int sample_status = 0;  // control::SampleStatus (0 ok; else inputs held)
+  double qp_condition = std::numeric_limits<double>::quiet_NaN();   // cond₂(H) estimate (QpResult)
+  double linear_growth_per_s = std::numeric_limits<double>::quiet_NaN();  // max Re λ(A_c), 1/s
 };
 
 struct StageTiming {

@@ -40,6 +40,7 @@ void write_walk(Group& run, const gait::WalkResult& r, const gait::GaitSummary& 
   Group samples = run.create_group("samples");
   std::vector<double> t;
   std::vector<std::int32_t> phase, horizon, qp, iters, active, status;
+  std::vector<double> condition, growth;
   for (const auto& x : r.samples) {
     t.push_back(x.t_s);
     phase.push_back(static_cast<std::int32_t>(x.phase));
@@ -48,6 +49,8 @@ void write_walk(Group& run, const gait::WalkResult& r, const gait::GaitSummary& 
     iters.push_back(x.qp_iterations);
     active.push_back(x.qp_active);
     status.push_back(x.sample_status);
+    condition.push_back(x.qp_condition);
+    growth.push_back(x.linear_growth_per_s);
   }
   samples.write_vector("time", t).set_units("s");
   auto ph = samples.write_vector("phase", phase);
@@ -59,6 +62,8 @@ void write_walk(Group& run, const gait::WalkResult& r, const gait::GaitSummary& 
   q.write_attr_strings("value_names", {"solved", "infeasible", "iteration_limit", "numerical_failure", "invalid_input"});
   samples.write_vector("qp_iterations", iters).set_units("1");
   samples.write_vector("qp_active", active).set_units("1");
+  samples.write_vector("qp_condition", condition).set_units("1");
+  samples.write_vector("linear_growth", growth).set_units("1/s");
   auto ss = samples.write_vector("sample_status", status);
   ss.set_units("1");
   ss.write_attr_strings("value_names",

@@ -6,7 +6,9 @@
 //                            planned_step_length, swing_thigh_reference, push_off_reference
 //   /runs/0/samples/         one row per controller sample: time, phase, horizon, qp_status,
 //                            qp_iterations, qp_active (constraints active at the solution),
-//                            sample_status (the QP's story, for diagnosis)
+//                            qp_condition (cond₂ of the QP's Hessian, estimated within a factor
+//                            n² above; NaN when not factorized), linear_growth (max Re λ of
+//                            the linearization, 1/s), sample_status (the QP's story, for diagnosis)
 //   /runs/0/summary          attributes: status, message, the measured descriptors, E_m, ...
 //   /runs/0/work             Table 2: positive/negative work (4 phases × 6 joints), net and
 //                            active, J

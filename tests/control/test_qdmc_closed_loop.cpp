@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -61,6 +63,39 @@ VectorXd run(LinearPlant& plant, SuccessiveQdmc& ctrl, QdmcObjectives& o, double
   }
   plant.outputs(*x, y);
   return y;
+}
+
+// A sample reports its linearization's fastest mode and its QP's condition: an unstable
+// first-order plant y' = σ y + u (σ = 20/s) beside a stable one (−3/s) gives max Re λ = 20/s,
+// and the condition estimate brackets the Hessian's own condition number. A longer horizon
+// lets the unstable mode grow further in the step responses (e^{σ P Δt}): the condition rises.
+TEST(QdmcLinear, SampleReportsItsFastestModeAndItsConditioning) {
+  MatrixXd A(2, 2), B(2, 2), C(2, 2);
+  A << 20, 0, 0, -3;
+  B.setIdentity();
+  C.setIdentity();
+  LinearPlant plant(A, B, C);
+  SuccessiveQdmc ctrl(plant, 40, QdmcSettings{});
+  QdmcObjectives o(2, 2, 40);
+  o.outputs[0] = {OutputKind::Continuous, 10.0, 0};
+  o.outputs[1] = {OutputKind::EndPoint, 10.0, 0};
+  o.set_reference(0, 0.1);
+  o.set_reference(1, 0.1);
+  auto x = plant.make_state(VectorXd::Zero(2));
+  const VectorXd u = VectorXd::Zero(2);
+  double last = 0.0;
+  for (int P : {5, 20, 40}) {
+    const SampleResult r = ctrl.step(*x, u, o, 0.01, P);
+    ASSERT_EQ(r.status, SampleStatus::Ok) << P;
+    EXPECT_NEAR(r.linear_growth_per_s, 20.0, 1e-9) << P;
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> es(MatrixXd(ctrl.solver().hessian()));
+    const double cond = es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
+    const double n = static_cast<double>(ctrl.solver().hessian().rows());
+    EXPECT_GE(r.qdmc.qp.condition_estimate, cond * (1 - 1e-6)) << P;
+    EXPECT_LE(r.qdmc.qp.condition_estimate, n * n * cond * (1 + 1e-6)) << P;
+    EXPECT_GT(r.qdmc.qp.condition_estimate, last) << P;
+    last = r.qdmc.qp.condition_estimate;
+  }
 }
 
 TEST(QdmcLinear, SisoContinuousTracksReference) {

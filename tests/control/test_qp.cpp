@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -647,6 +650,36 @@ TEST(QpStatusTest, FactorizationReuse) {
   EXPECT_FALSE(solve(ws, p, s).factorization_reused);
   p.H(3, 3) += 1e-3;
   EXPECT_FALSE(solve(ws, p).factorization_reused);
+}
+
+// The condition estimate (‖U‖_F ‖U⁻¹‖_F)² lies between cond₂(H) and n² cond₂(H), from a
+// well-conditioned H to one at 1e14 (the QDMC Hessians right after a heel contact), and a
+// reused factorization reports its H's figure again.
+TEST(QpStatusTest, ConditionEstimateBracketsTheConditionNumber) {
+  std::mt19937 rng(7);
+  const int n = 30;
+  QpWorkspace ws(n, 0);
+  for (double target : {1.0, 1e3, 1e8, 1e14}) {
+    // H = Q diag(λ) Qᵀ with eigenvalues log-spaced from 1 to target
+    const MatrixXd Q = Eigen::HouseholderQR<MatrixXd>(random_matrix(rng, n, n)).householderQ();
+    VectorXd lam(n);
+    for (int i = 0; i < n; ++i) lam(i) = std::pow(target, static_cast<double>(i) / (n - 1));
+    MatrixXd H = Q * lam.asDiagonal() * Q.transpose();
+    H = 0.5 * (H + H.transpose());
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> es(H);
+    const double cond = es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
+    const VectorXd g = VectorXd::Ones(n);
+    const MatrixXd C(0, n);
+    const VectorXd c(0), lb = VectorXd::Constant(n, -kInf), ub = VectorXd::Constant(n, kInf);
+    const QpResult r = ws.solve(H, g, C, c, lb, ub);
+    ASSERT_EQ(r.status, QpStatus::Solved) << target;
+    EXPECT_FALSE(r.factorization_reused);
+    EXPECT_GE(r.condition_estimate, cond * (1 - 1e-6)) << target;
+    EXPECT_LE(r.condition_estimate, n * n * cond * (1 + 1e-6)) << target;
+    const QpResult again = ws.solve(H, 2.0 * g, C, c, lb, ub);
+    EXPECT_TRUE(again.factorization_reused);
+    EXPECT_EQ(again.condition_estimate, r.condition_estimate);
+  }
 }
 
 TEST(QpKkt, ResidualsReportedAndSmall) {

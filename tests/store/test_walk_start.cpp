@@ -225,3 +225,22 @@ TEST(WalkStart, FileHoldsEachSamplesActiveConstraints) {
   EXPECT_GT(with, 0);
   EXPECT_LT(with, static_cast<int>(active.size()));
 }
+
+// ... and each sample's QP condition and its linearization's fastest mode, as the walk had them:
+// a condition ≥ 1 wherever the QP was solved, a finite growth rate at every sample.
+TEST(WalkStart, FileHoldsEachSamplesConditionAndFastestMode) {
+  const Recorded& rec = recorded();
+  store::File f(rec.path, store::FileMode::kReadOnly);
+  const auto cond = f.open_dataset("runs/0/samples/qp_condition").read<double>().data;
+  const auto growth = f.open_dataset("runs/0/samples/linear_growth").read<double>().data;
+  ASSERT_EQ(cond.size(), rec.walk.samples.size());
+  ASSERT_EQ(growth.size(), rec.walk.samples.size());
+  for (std::size_t i = 0; i < cond.size(); ++i) {
+    const auto& s = rec.walk.samples[i];
+    if (std::isnan(s.qp_condition)) EXPECT_TRUE(std::isnan(cond[i])) << i;
+    else EXPECT_EQ(cond[i], s.qp_condition) << i;
+    EXPECT_EQ(growth[i], s.linear_growth_per_s) << i;
+    EXPECT_TRUE(std::isfinite(growth[i])) << i;
+    if (s.qp_status == 0) EXPECT_GE(cond[i], 1.0) << i;
+  }
+}
