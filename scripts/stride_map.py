@@ -40,7 +40,8 @@ the mode grows. --growth N walks N steps on from a perturbation of the hip's for
 posture at the next toe-off (while the toe-offs coincide).
 
 It also prints the largest QP condition (/runs/0/samples/qp_condition) met before the
-stride's end in any of its walks, and when. The QP's solution carries rounding of about
+stride's end in any of its walks, and when (inf: a QP whose Hessian was numerically singular,
+not solved). The QP's solution carries rounding of about
 condition x 2.2e-16 relative; from about 1e10 on that can exceed a perturbation's effect, and
 the differences then hit a floor (the walks differ by the same amount whatever eps is): the
 check fails there for that reason, not because of a kink.
@@ -163,7 +164,10 @@ class Walker:
         cmd = [self.args.biped, "simulate", self.args.config, "-o", out]
         for s in sets:
             cmd += ["--set", s]
-        p = subprocess.run(cmd, capture_output=True, text=True)
+        try:
+            p = subprocess.run(cmd, capture_output=True, text=True)
+        except OSError as e:
+            raise StrideMapError(f"{cmd[0]}: {e.strerror}")
         if p.returncode not in (0, 1) or not os.path.exists(out):
             raise StrideMapError(f"{' '.join(cmd[:3])}: exit {p.returncode}: {p.stderr.strip()[-400:]}")
         try:
@@ -330,7 +334,8 @@ def main(argv=None):
            "dominant_eigenvector_si": [float(x) for x in vr * SCALE],
            "jacobian_scaled": [[float(x) for x in row] for row in J[np.ix_(keep, keep)]],
            "eigenpair_check": check, "growth": growth, "trace": trace,
-           "worst_qp_condition": {"value": worst[0], "t_s": worst[1]}}
+           "worst_qp_condition": {"value": worst[0] if math.isfinite(worst[0]) else None,
+                                  "singular": math.isinf(worst[0]), "t_s": worst[1] if not math.isnan(worst[1]) else None}}
     if args.json:
         print(json.dumps(res, indent=1))
         return 0
@@ -345,10 +350,15 @@ def main(argv=None):
           ", ".join(f"{NAMES[i]} {vr[i]:+.3f}" for i in top))
     print("  eigenpair check: " + (f"{check:.2g} (relative error along the eigenvector)" if check is not None
                                    else "complex pair, not checked"))
-    if math.isfinite(worst[0]):
-        print(f"  worst QP condition in the stride's walks: {worst[0]:.2g} at t = {worst[1]:.3f} s" +
-              (f" (rounding in the QP's solution, about {worst[0] * 2.2e-16:.0e} relative, may be above the "
-               "perturbation's effect: a failed check can be this floor)" if worst[0] >= NOISY_CONDITION else ""))
+    if not math.isnan(worst[0]):
+        if math.isinf(worst[0]):
+            note = " (numerically singular: that QP was not solved and the inputs were held one sample)"
+        elif worst[0] >= NOISY_CONDITION:
+            note = (f" (rounding in the QP's solution, about {worst[0] * 2.2e-16:.0e} relative, may be above the "
+                    "perturbation's effect: a failed check can be this floor)")
+        else:
+            note = ""
+        print(f"  worst QP condition in the stride's walks: {worst[0]:.2g} at t = {worst[1]:.3f} s{note}")
     if trace:
         print("  along the dominant eigenvector, per unit: posture difference (m, rad) and the swing foot's angle in it")
         print("    step  T (s)  plan T   at toe-off      at TO + plan T   before heel contact   at the next toe-off")

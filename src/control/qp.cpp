@@ -102,6 +102,7 @@ bool QpWorkspace::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H, int n) {
   auto U = J_.topLeftCorner(n, n);
   auto X = J0_.topLeftCorner(n, n);
   double max_diag = 0.0;
+  condition_ = std::numeric_limits<double>::quiet_NaN();
   for (int j = 0; j < n; ++j) max_diag = std::max(max_diag, H(j, j));
   if (!(max_diag > 0.0) || !std::isfinite(max_diag)) return false;
   const double pivot_min = n * kEps * max_diag;
@@ -110,7 +111,11 @@ bool QpWorkspace::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H, int n) {
     col = H.col(j).head(j);
     if (j > 0) U.topLeftCorner(j, j).transpose().triangularView<Eigen::Lower>().solveInPlace(col);
     const double dj = H(j, j) - col.squaredNorm();
-    if (!(dj > pivot_min)) return false;  // also catches NaN
+    if (!(dj > pivot_min)) {  // also catches NaN
+      // numerically singular: a pivot below n·ε·max H_ii means cond₂(H) beyond ~1/(n·ε)
+      if (!std::isnan(dj)) condition_ = std::numeric_limits<double>::infinity();
+      return false;
+    }
     U(j, j) = std::sqrt(dj);
   }
   for (int j = 0; j < n; ++j) {
@@ -288,6 +293,7 @@ QpResult QpWorkspace::solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
     H_prev_.topLeftCorner(n, n) = H;
     if (!factorize(H, n)) {
       warm_valid_ = false;
+      res.condition_estimate = condition_;
       res.status = QpStatus::NumericalFailure;
       finish(pr, up, candidate, s, res);
       return res;

@@ -105,7 +105,8 @@ struct QpResult {
   int warm_start_active = 0;  // constraints taken over from the previous active set
   bool factorization_reused = false;
   // Condition of H as (‖U‖_F ‖U⁻¹‖_F)² from its Cholesky factor H = UᵀU: between cond₂(H) and
-  // n² cond₂(H) (NaN until H is factorized). The solution's relative error from rounding
+  // n² cond₂(H); +∞ when the factorization finds H numerically singular (a pivot ≤ n·ε·max H_ii:
+  // NumericalFailure), NaN when H was not factorized. The solution's relative error from rounding
   // grows with cond₂(H)·ε, ε = 2.2e-16: near 1e12 and above, digits of x are rounding.
   double condition_estimate = std::numeric_limits<double>::quiet_NaN();
   double objective = std::numeric_limits<double>::quiet_NaN();  // ½xᵀHx − gᵀx

@@ -606,13 +606,21 @@ TEST(QpStatusTest, NonPositiveDefiniteIsNumericalFailure) {
   p.lb = VectorXd::Constant(2, -1.0);
   p.ub = VectorXd::Constant(2, 1.0);
   p.H = Eigen::Vector2d(1.0, -1.0).asDiagonal();  // indefinite
-  EXPECT_EQ(solve(ws, p).status, QpStatus::NumericalFailure);
+  QpResult f = solve(ws, p);
+  EXPECT_EQ(f.status, QpStatus::NumericalFailure);
+  EXPECT_EQ(f.condition_estimate, std::numeric_limits<double>::infinity());  // numerically singular
   p.H = MatrixXd::Ones(2, 2);  // singular PSD
-  EXPECT_EQ(solve(ws, p).status, QpStatus::NumericalFailure);
+  f = solve(ws, p);
+  EXPECT_EQ(f.status, QpStatus::NumericalFailure);
+  EXPECT_EQ(f.condition_estimate, std::numeric_limits<double>::infinity());
   p.H = MatrixXd::Zero(2, 2);
-  EXPECT_EQ(solve(ws, p).status, QpStatus::NumericalFailure);
+  f = solve(ws, p);
+  EXPECT_EQ(f.status, QpStatus::NumericalFailure);
+  EXPECT_TRUE(std::isnan(f.condition_estimate));  // no positive diagonal: not factorized
   p.H = MatrixXd::Identity(2, 2);
-  EXPECT_EQ(solve(ws, p).status, QpStatus::Solved);
+  f = solve(ws, p);
+  EXPECT_EQ(f.status, QpStatus::Solved);
+  EXPECT_DOUBLE_EQ(f.condition_estimate, 4.0);  // (‖I‖_F ‖I⁻¹‖_F)² = n² for cond₂ = 1
   p.g(0) = std::numeric_limits<double>::quiet_NaN();
   const QpResult r = solve(ws, p);
   EXPECT_EQ(r.status, QpStatus::NumericalFailure);

@@ -87,7 +87,7 @@ with tempfile.TemporaryDirectory() as tmp:
     assert mods == sorted(mods, reverse=True) and all(math.isfinite(m) for m in mods), mods
     assert j["walks"] == 1 + 2 * sm.NZ + 2 + 2, j["walks"]
     wc = j["worst_qp_condition"]  # the largest QP condition before the stride's end, and when
-    assert wc["value"] >= 1.0 and math.isfinite(wc["value"]) and 0.0 <= wc["t_s"] <= j["t_end_s"], wc
+    assert (wc["singular"] or wc["value"] >= 1.0) and 0.0 <= wc["t_s"] <= j["t_end_s"], wc
     # the trace's step is the restart's: its swing time is the recorded step's, its plan App. B's
     with h5py.File(walk, "r") as f:
         t_hc = f["/runs/0/steps/t_heel_contact"][:]
