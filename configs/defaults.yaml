@@ -253,6 +253,10 @@ controller:
                              # output Jacobian at the free response's i-th state (false: at x(k))
   drop_limits_when_infeasible: false   # a QP the output limits make infeasible is solved again
                              # without them (false: the paper's scheme, inputs held)
+  qp_square_root_condition: ~   # not in the paper: a QP whose Hessian's condition (estimated,
+                             # /runs/0/samples/qp_condition) exceeds this, or whose Cholesky fails, is
+                             # solved again from the QR factor of [ΓA; Λ] (README "Walking": 1e10
+                             # removes the stride map's floor); ~: never (the normal equations only)
   swing_foot_predicted_in_air: false   # not in the paper: the swing phase's free response lets the
                              # swing foot pass through the ground, as its linearization (foot in
                              # the air) does (false: it lands, as in the plant)

@@ -44,7 +44,9 @@ stride's end in any of its walks, and when (inf: a QP whose Hessian was numerica
 not solved). The QP's solution carries rounding of about
 condition x 2.2e-16 relative; from about 1e10 on that can exceed a perturbation's effect, and
 the differences then hit a floor (the walks differ by the same amount whatever eps is): the
-check fails there for that reason, not because of a kink.
+check fails there for that reason, not because of a kink. With --set
+controller.qp_square_root_condition=1e10 such QPs are solved from a QR factor of their
+least-squares form instead (rounding about sqrt(condition) x 2.2e-16), and the floor goes.
 
 Prints the multipliers (largest modulus first), how many lie outside the unit circle, the
 dominant eigenvector's largest components, the check, and the --trace and --growth tables;
@@ -134,7 +136,7 @@ class Walker:
         self.count = 0
         self._ids = itertools.count(1)  # file names, unique across the pool's threads
         self._lock = threading.Lock()
-        self.worst_condition = (float("nan"), float("nan"))  # (cond, t_s) over the walks' strides
+        self.worst_condition = (float("nan"), float("nan"), False)  # (cond, t_s, from a QR factor)
 
     def _note_condition(self, g, t_end):
         """Keeps the largest QP condition (/runs/0/samples/qp_condition) of the samples before
@@ -146,9 +148,10 @@ class Walker:
         if len(c) == 0 or not np.any(np.isfinite(c)):
             return
         i = int(np.nanargmax(c))
+        root = bool(g["samples/qp_square_root"][i]) if "samples/qp_square_root" in g else False
         with self._lock:
             if not (self.worst_condition[0] >= c[i]):
-                self.worst_condition = (float(c[i]), float(t[i]))
+                self.worst_condition = (float(c[i]), float(t[i]), root)
 
     def walk(self, dz, steps, trace=False):
         """Heel-contact times, toe-off times and z at each toe-off (from 0) of the walk from the
@@ -335,7 +338,8 @@ def main(argv=None):
            "jacobian_scaled": [[float(x) for x in row] for row in J[np.ix_(keep, keep)]],
            "eigenpair_check": check, "growth": growth, "trace": trace,
            "worst_qp_condition": {"value": worst[0] if math.isfinite(worst[0]) else None,
-                                  "singular": math.isinf(worst[0]), "t_s": worst[1] if not math.isnan(worst[1]) else None}}
+                                  "singular": math.isinf(worst[0]), "square_root": worst[2],
+                                  "t_s": worst[1] if not math.isnan(worst[1]) else None}}
     if args.json:
         print(json.dumps(res, indent=1))
         return 0
@@ -351,11 +355,16 @@ def main(argv=None):
     print("  eigenpair check: " + (f"{check:.2g} (relative error along the eigenvector)" if check is not None
                                    else "complex pair, not checked"))
     if not math.isnan(worst[0]):
-        if math.isinf(worst[0]):
-            note = " (numerically singular: that QP was not solved and the inputs were held one sample)"
+        if worst[2]:
+            note = (" (solved again from its QR factor, controller.qp_square_root_condition: rounding about "
+                    f"{math.sqrt(worst[0]) * 2.2e-16:.0e} relative)")
+        elif math.isinf(worst[0]):
+            note = (" (numerically singular: that QP was not solved and the inputs were held one sample; "
+                    "--set controller.qp_square_root_condition=1e10 solves it from a QR factor)")
         elif worst[0] >= NOISY_CONDITION:
             note = (f" (rounding in the QP's solution, about {worst[0] * 2.2e-16:.0e} relative, may be above the "
-                    "perturbation's effect: a failed check can be this floor)")
+                    "perturbation's effect: a failed check can be this floor; --set "
+                    "controller.qp_square_root_condition=1e10 removes it)")
         else:
             note = ""
         print(f"  worst QP condition in the stride's walks: {worst[0]:.2g} at t = {worst[1]:.3f} s{note}")

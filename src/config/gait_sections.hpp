@@ -213,6 +213,10 @@ void visit(V& v, gait::ControllerSpec& c) {
           "response's state after i samples (false: C at x(k), the paper's)");
   v.field("drop_limits_when_infeasible", c.drop_limits_when_infeasible,
           "a QP the output limits make infeasible is solved again without them (else the inputs are held)");
+  v.optional_number("qp_square_root_condition", c.qp_square_root_condition, Unit::kNone, Range::positive(),
+                    "not in the paper: a QP whose Hessian's condition (estimated, /runs/0/samples/qp_condition) "
+                    "exceeds this, or whose Cholesky fails, is solved again from the QR factor of its stacked "
+                    "least-squares matrix [ΓA; Λ] (accurate to √cond·ε, not cond·ε); ~: never");
   v.field("swing_foot_predicted_in_air", c.swing_foot_predicted_in_air,
           "not in the paper: in the swing phase the free response lets the swing foot pass through the ground, "
           "as the linearization (swing foot in the air) does");

@@ -357,6 +357,67 @@ Eigen::MatrixXd QdmcSolver::dense_dynamic_matrix(const Eigen::Ref<const Eigen::M
   return A;
 }
 
+// ---- square-root factor (QdmcSettings::square_root_condition) ---------------------------------
+
+// [M | e] = [ΓA Γe; Λ 0] in the QP's variables (the rows of the dense path's ΓA with weight, one
+// per continuous output and sample and one per end point, then one λ_s row per input and
+// block; for AbsoluteInputs, Δu = D v − d₀: e gains M d₀ and M's columns are differenced as
+// to_absolute differences H's), so that MᵀM and Mᵀe are the H and g that solve() formed
+// (Eqs. 11a, 13); then Householder reflections in place turn it into [R z; 0 ·] (R upper
+// triangular in M's top n rows, z = Qᵀe in its last column) and x0 = R⁻¹ z, the least-squares
+// minimizer, by back substitution. Neither H nor g enters: R's condition is H's square root.
+void QdmcSolver::square_root_factor(const QdmcObjectives& o, const Eigen::Ref<const Eigen::MatrixXd>& S,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& y_free,
+                                    const Eigen::Ref<const Eigen::VectorXd>& u_prev, int P) {
+  const int nu = nu_, nb = nb_, n = n_, Pe = P_eff_;
+  const int* j = block_start_.data();
+  int rows = n;
+  for (int r = 0; r < ny_; ++r)
+    if (o.outputs[r].weight > 0.0) rows += o.outputs[r].kind == OutputKind::EndPoint ? 1 : Pe;
+  if (M_.rows() < rows || M_.cols() < n + 1)  // allocates (first use, or a larger problem)
+    M_.resize(std::max<Eigen::Index>(rows, M_.rows()), std::max<Eigen::Index>(n + 1, M_.cols()));
+  if (x0_.size() < n) x0_.resize(n_max_);
+  auto M = M_.topLeftCorner(rows, n + 1);  // column n: e
+  M.setZero();
+  int row = 0;
+  for (int r = 0; r < ny_; ++r) {
+    const OutputObjective& out = o.outputs[r];
+    if (!(out.weight > 0.0)) continue;
+    const int k_end = out.kind == OutputKind::EndPoint ? end_sample(out, P) : 0;
+    for (int m = 1; m <= Pe; ++m) {
+      if (out.kind == OutputKind::EndPoint && m != k_end) continue;
+      for (int b = 0; b < nb && j[b] < m; ++b)
+        for (int s = 0; s < nu; ++s) M(row, s * nb + b) = out.weight * S(r, (m - j[b] - 1) * nu + s);
+      M(row, n) = out.weight * (o.y_ref(r, m - 1) - y_free(r, m - 1));
+      ++row;
+    }
+  }
+  for (int s = 0; s < nu; ++s)
+    for (int b = 0; b < nb; ++b) M(row++, s * nb + b) = o.move_suppression(s);
+  if (settings_.variables == QdmcVariables::AbsoluteInputs) {
+    for (int s = 0; s < nu; ++s) M.col(n) += u_prev(s) * M.col(s * nb);  // e + M d₀
+    for (int s = 0; s < nu; ++s)
+      for (int b = 0; b + 1 < nb; ++b) M.col(s * nb + b) -= M.col(s * nb + b + 1);
+  }
+  for (int c = 0; c < n; ++c) {
+    auto x = M.col(c).segment(c, rows - c);
+    const double norm = x.norm();
+    if (!(norm > 0.0)) continue;
+    const double alpha = x(0) > 0.0 ? -norm : norm;
+    x(0) -= alpha;  // v = x − α e₁; (I − 2vvᵀ/vᵀv) x = α e₁
+    const double v2 = x.squaredNorm();
+    for (int cc = c + 1; cc <= n; ++cc) {  // the later columns and e
+      auto y = M.col(cc).segment(c, rows - c);
+      y -= (2.0 * x.dot(y) / v2) * x;
+    }
+    x.setZero();
+    x(0) = alpha;
+  }
+  auto x0 = x0_.head(n);
+  x0 = M.col(n).head(n);
+  M.topLeftCorner(n, n).triangularView<Eigen::Upper>().solveInPlace(x0);
+}
+
 // ---- constraints -----------------------------------------------------------------------------
 
 void QdmcSolver::build_constraints(const QdmcObjectives& o,
@@ -543,6 +604,14 @@ QdmcResult QdmcSolver::solve(const QdmcObjectives& objectives,
   res.warm_start = settings_.warm_start && n_ == prev_n_ && m_ == prev_m_;
   res.qp = qp_.solve(H_.topLeftCorner(n_, n_), g_.head(n_), C_.topLeftCorner(m_, n_),
                      c_.head(m_), lb_.head(n_), ub_.head(n_), settings_.qp, res.warm_start);
+  if (!(res.qp.condition_estimate <= settings_.square_root_condition) && !std::isnan(res.qp.condition_estimate) &&
+      settings_.square_root_condition < kInf) {
+    square_root_factor(objectives, S, y_free, u_prev, P);
+    res.qp = qp_.solve_with_factor(M_.topLeftCorner(n_, n_), x0_.head(n_), H_.topLeftCorner(n_, n_), g_.head(n_),
+                                   C_.topLeftCorner(m_, n_), c_.head(m_), lb_.head(n_), ub_.head(n_), settings_.qp,
+                                   false);
+    res.square_root = true;
+  }
   res.qp_s = seconds_since(t1);
   res.status = res.qp.status;
   prev_n_ = n_;

@@ -60,6 +60,7 @@
 // Memory: every buffer is allocated in the constructor for P_max; solve() does not allocate
 // (structured path).  Not thread-safe: one solver per thread.
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "control/qp.hpp"
@@ -86,6 +87,12 @@ struct QdmcSettings {
   bool structured_hessian = true;  // false: dense AᵀΓᵀΓA (reference; may allocate)
   bool warm_start = true;          // warm-start the QP when its dimensions are unchanged
   QpSettings qp;                   // passed to QpWorkspace::solve
+  // A QP whose Hessian's condition estimate (QpResult::condition_estimate) exceeds this, or
+  // whose Cholesky fails, is solved again with the factor R of a Householder QR of the stacked
+  // least-squares matrix M = [ΓA; Λ] of Eq. 11a (H = MᵀM, Eq. 13, never formed), accurate to
+  // √cond₂(H)·ε instead of cond₂(H)·ε. +∞: never (the paper's normal equations only). Its M is
+  // (rows of ΓA + n) × n and is allocated on first use, and grown when a larger one is needed.
+  double square_root_condition = std::numeric_limits<double>::infinity();
 };
 
 // Block lengths 1, 1, 2, 2, 4, 4, … (count entries): fine moves near the present, coarse
@@ -120,6 +127,7 @@ struct QdmcResult {
   int num_variables = 0;         // nu·n_b
   int num_constraints = 0;       // general rows m of C
   bool warm_start = false;       // the QP was asked to warm-start (same n, m as before)
+  bool square_root = false;      // solved again from the QR factor (QdmcSettings::square_root_condition)
   double matrices_s = 0.0;       // wall time: H, g, C, c, bounds (steady_clock)
   double qp_s = 0.0;             // wall time: QpWorkspace::solve
   char message[192] = {};        // empty when Solved; otherwise function, value, requirement
@@ -201,6 +209,9 @@ class QdmcSolver {
                          const Eigen::Ref<const Eigen::MatrixXd>& y_free,
                          const Eigen::Ref<const Eigen::VectorXd>& u_prev);
   void to_absolute(const QdmcObjectives& o, const Eigen::Ref<const Eigen::VectorXd>& u_prev);
+  void square_root_factor(const QdmcObjectives& o, const Eigen::Ref<const Eigen::MatrixXd>& S,
+                          const Eigen::Ref<const Eigen::MatrixXd>& y_free, const Eigen::Ref<const Eigen::VectorXd>& u_prev,
+                          int P);
   void finish(const Eigen::Ref<const Eigen::MatrixXd>& S,
               const Eigen::Ref<const Eigen::MatrixXd>& y_free,
               const Eigen::Ref<const Eigen::VectorXd>& u_prev, bool solved);
@@ -230,6 +241,8 @@ class QdmcSolver {
   Eigen::MatrixXd Q_;      // nu × nu: prefix sum along one block diagonal
   Eigen::MatrixXd A_dense_;  // dense path only: (ny·P_max) × n_max, ΓA
   Eigen::VectorXd e_dense_;  // dense path only: ny·P_max, Γe
+  Eigen::MatrixXd M_;        // square-root path only: [ΓA; Λ | Γe; 0] (in the QP's variables), QR'd in place
+  Eigen::VectorXd x0_;       // square-root path only: R⁻¹ Qᵀe, the unconstrained minimizer
   std::vector<int> block_start_;  // nb_max + 1 (sentinel = P_eff)
   std::vector<Pair> pairs_;       // nb_max(nb_max+1)/2
 };

@@ -118,6 +118,13 @@ bool QpWorkspace::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H, int n) {
     }
     U(j, j) = std::sqrt(dj);
   }
+  invert_factor(n);
+  return true;
+}
+
+void QpWorkspace::invert_factor(int n) {
+  auto U = J_.topLeftCorner(n, n);
+  auto X = J0_.topLeftCorner(n, n);
   for (int j = 0; j < n; ++j) {
     const double xjj = 1.0 / U(j, j);
     if (j > 0) {
@@ -132,7 +139,6 @@ bool QpWorkspace::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H, int n) {
   double u2 = 0.0;
   for (int j = 0; j < n; ++j) u2 += U.col(j).head(j + 1).squaredNorm();  // U's upper triangle only
   condition_ = u2 * X.squaredNorm();                                    // X is zero below its diagonal
-  return true;
 }
 
 bool QpWorkspace::exists(const Problem& pr, int code) const {
@@ -236,6 +242,30 @@ QpResult QpWorkspace::solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
                             const Eigen::Ref<const Eigen::VectorXd>& lb,
                             const Eigen::Ref<const Eigen::VectorXd>& ub, const QpSettings& s,
                             bool warm_start) {
+  return solve_impl(nullptr, nullptr, H, g, C, c, lb, ub, s, warm_start);
+}
+
+QpResult QpWorkspace::solve_with_factor(const Eigen::Ref<const Eigen::MatrixXd>& U,
+                                        const Eigen::Ref<const Eigen::VectorXd>& x0,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& H,
+                                        const Eigen::Ref<const Eigen::VectorXd>& g,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& C,
+                                        const Eigen::Ref<const Eigen::VectorXd>& c,
+                                        const Eigen::Ref<const Eigen::VectorXd>& lb,
+                                        const Eigen::Ref<const Eigen::VectorXd>& ub, const QpSettings& s,
+                                        bool warm_start) {
+  return solve_impl(&U, &x0, H, g, C, c, lb, ub, s, warm_start);
+}
+
+QpResult QpWorkspace::solve_impl(const Eigen::Ref<const Eigen::MatrixXd>* U_given,
+                                 const Eigen::Ref<const Eigen::VectorXd>* x0,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& H,
+                                 const Eigen::Ref<const Eigen::VectorXd>& g,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& C,
+                                 const Eigen::Ref<const Eigen::VectorXd>& c,
+                                 const Eigen::Ref<const Eigen::VectorXd>& lb,
+                                 const Eigen::Ref<const Eigen::VectorXd>& ub, const QpSettings& s,
+                                 bool warm_start) {
   QpResult res;
   const int n = static_cast<int>(H.rows());
   const int m = static_cast<int>(C.rows());
@@ -243,7 +273,8 @@ QpResult QpWorkspace::solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
   // ---- dimensions -------------------------------------------------------------------
   const bool dims_ok = n >= 1 && n <= n_max_ && m <= m_max_ && H.cols() == n && g.size() == n &&
                        (m == 0 || C.cols() == n) && c.size() == m && lb.size() == n &&
-                       ub.size() == n;
+                       ub.size() == n && (!U_given || (U_given->rows() == n && U_given->cols() == n)) &&
+                       (!x0 || x0->size() == n);
   if (!dims_ok) {
     res.status = QpStatus::InvalidInput;
     n_ = m_ = q_ = 0;
@@ -268,7 +299,7 @@ QpResult QpWorkspace::solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
   double up = 0.0;
 
   // ---- data checks --------------------------------------------------------------------
-  bool nan = !H.allFinite() || !g.allFinite() || (m > 0 && !C.allFinite());
+  bool nan = !H.allFinite() || !g.allFinite() || (m > 0 && !C.allFinite()) || (x0 && !x0->allFinite());
   bool infeasible = false;
   for (int i = 0; i < m; ++i) {
     if (std::isnan(c(i))) nan = true;
@@ -286,9 +317,27 @@ QpResult QpWorkspace::solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
   }
 
   // ---- factorization: J = U⁻¹, x = H⁻¹g -------------------------------------------------
-  const bool reuse = s.reuse_factorization && have_factor_ && factor_n_ == n &&
+  const bool reuse = !U_given && s.reuse_factorization && have_factor_ && factor_n_ == n &&
                      (H.array() == H_prev_.topLeftCorner(n, n).array()).all();
-  if (!reuse) {
+  if (U_given) {
+    // the given factor, its diagonal made positive (a row's sign does not change UᵀU)
+    auto U = J_.topLeftCorner(n, n);
+    bool ok = true;
+    for (int j = 0; j < n; ++j) {
+      const double sign = (*U_given)(j, j) < 0.0 ? -1.0 : 1.0;
+      for (int k = j; k < n; ++k) U(j, k) = sign * (*U_given)(j, k);
+      ok = ok && U(j, j) > 0.0 && std::isfinite(U(j, j));
+    }
+    have_factor_ = false;  // the next solve factorizes its own H
+    if (!ok) {
+      warm_valid_ = false;
+      res.condition_estimate = std::numeric_limits<double>::infinity();
+      res.status = QpStatus::NumericalFailure;
+      finish(pr, up, candidate, s, res);
+      return res;
+    }
+    invert_factor(n);
+  } else if (!reuse) {
     have_factor_ = false;
     H_prev_.topLeftCorner(n, n) = H;
     if (!factorize(H, n)) {
@@ -305,8 +354,12 @@ QpResult QpWorkspace::solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
   res.condition_estimate = condition_;
   auto J = J_.topLeftCorner(n, n);
   J = J0_.topLeftCorner(n, n);
-  tmp_.head(n).noalias() = J.transpose() * g;
-  x_.head(n).noalias() = J * tmp_.head(n);
+  if (x0) {
+    x_.head(n) = *x0;
+  } else {
+    tmp_.head(n).noalias() = J.transpose() * g;
+    x_.head(n).noalias() = J * tmp_.head(n);
+  }
 
   if (m > 0) {
     row_norm_.head(m).setZero();

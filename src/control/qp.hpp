@@ -137,6 +137,21 @@ class QpWorkspace {
                  const Eigen::Ref<const Eigen::VectorXd>& lb,
                  const Eigen::Ref<const Eigen::VectorXd>& ub, const QpSettings& settings = {},
                  bool warm_start = false);
+  // The same QP with the factor of H given: U upper triangular (n×n, only its upper triangle is
+  // read) with UᵀU = H, e.g. the R of a QR of a stacked least-squares matrix M (H = MᵀM), which
+  // is accurate to cond₂(M)·ε = √cond₂(H)·ε where a Cholesky of the formed H is accurate to
+  // cond₂(H)·ε. x0 is the unconstrained minimizer H⁻¹g from the same data (R⁻¹ Qᵀe for
+  // H = MᵀM, g = Mᵀe: forming g and solving Hx = g would cost the accuracy again); the dual
+  // method starts from it. H and g are still used for a warm start, the KKT check and the objective.
+  QpResult solve_with_factor(const Eigen::Ref<const Eigen::MatrixXd>& U,
+                             const Eigen::Ref<const Eigen::VectorXd>& x0,
+                             const Eigen::Ref<const Eigen::MatrixXd>& H,
+                             const Eigen::Ref<const Eigen::VectorXd>& g,
+                             const Eigen::Ref<const Eigen::MatrixXd>& C,
+                             const Eigen::Ref<const Eigen::VectorXd>& c,
+                             const Eigen::Ref<const Eigen::VectorXd>& lb,
+                             const Eigen::Ref<const Eigen::VectorXd>& ub, const QpSettings& settings = {},
+                             bool warm_start = false);
 
   int n_max() const { return n_max_; }
   int m_max() const { return m_max_; }
@@ -158,6 +173,12 @@ class QpWorkspace {
  private:
   struct Problem;
   bool factorize(const Eigen::Ref<const Eigen::MatrixXd>& H, int n);
+  void invert_factor(int n);  // J0 = U⁻¹ from U in J_'s upper triangle, and the condition
+  QpResult solve_impl(const Eigen::Ref<const Eigen::MatrixXd>* U, const Eigen::Ref<const Eigen::VectorXd>* x0,
+                      const Eigen::Ref<const Eigen::MatrixXd>& H,
+                      const Eigen::Ref<const Eigen::VectorXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& C,
+                      const Eigen::Ref<const Eigen::VectorXd>& c, const Eigen::Ref<const Eigen::VectorXd>& lb,
+                      const Eigen::Ref<const Eigen::VectorXd>& ub, const QpSettings& s, bool warm_start);
   void direction(const Problem& pr, int code);  // d = Jᵀ n_code
   double slack(const Problem& pr, int code) const;
   double rhs(const Problem& pr, int code) const;

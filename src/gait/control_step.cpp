@@ -30,6 +30,7 @@ struct ControlStep::Impl {
   static control::QdmcSettings settings_of(const ControllerSpec& s) {
     control::QdmcSettings q;
     q.min_horizon = s.min_horizon;
+    if (s.qp_square_root_condition) q.square_root_condition = *s.qp_square_root_condition;
     if (s.move_blocks > 0) q.block_lengths = control::doubling_blocks(s.move_blocks);
     q.variables = (s.torque_limit_Nm < ControllerSpec::kNoLimit_Nm) ? control::QdmcVariables::AbsoluteInputs
                                                    : control::QdmcVariables::Moves;
@@ -133,6 +134,7 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   rec.qp_active = sr.qdmc.qp.active_count;
   rec.qp_condition = sr.qdmc.qp.condition_estimate;
   rec.linear_growth_per_s = sr.linear_growth_per_s;
+  rec.qp_square_root = sr.qdmc.square_root;
   rec.sample_status = static_cast<int>(sr.status);
   if (std::getenv("BIPED_DEBUG")) {
     Eigen::VectorXd y(kMaxOutputs);

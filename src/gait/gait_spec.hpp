@@ -194,6 +194,9 @@ struct ControllerSpec {
   // A QP made infeasible by the output limits is solved again without them (its sample record
   // keeps qp_status infeasible with sample_status ok) instead of holding the inputs.
   bool drop_limits_when_infeasible = false;
+  // a QP whose Hessian's condition estimate exceeds this (or whose Cholesky fails) is solved
+  // again from a QR square-root factor (control::QdmcSettings::square_root_condition); none: never
+  std::optional<double> qp_square_root_condition;
   // Swing-foot clearance (not in Table C2: the paper found knee flexion sufficient, our
   // controller drags the toe without it): heel and ball ≥ clearance_m above the ground from
   // clearance_start_fraction to clearance_active_fraction of the planned swing (not at its

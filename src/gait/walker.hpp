@@ -58,6 +58,7 @@ struct SampleRecord {
   int sample_status = 0;  // control::SampleStatus (0 ok; else inputs held)
   double qp_condition = std::numeric_limits<double>::quiet_NaN();   // cond₂(H) estimate (QpResult)
   double linear_growth_per_s = std::numeric_limits<double>::quiet_NaN();  // max Re λ(A_c), 1/s
+  bool qp_square_root = false;  // solved from the QR factor (ControllerSpec::qp_square_root_condition)
 };
 
 struct StageTiming {

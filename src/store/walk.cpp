@@ -41,6 +41,7 @@ void write_walk(Group& run, const gait::WalkResult& r, const gait::GaitSummary& 
   std::vector<double> t;
   std::vector<std::int32_t> phase, horizon, qp, iters, active, status;
   std::vector<double> condition, growth;
+  std::vector<std::int32_t> square_root;
   for (const auto& x : r.samples) {
     t.push_back(x.t_s);
     phase.push_back(static_cast<std::int32_t>(x.phase));
@@ -51,6 +52,7 @@ void write_walk(Group& run, const gait::WalkResult& r, const gait::GaitSummary& 
     status.push_back(x.sample_status);
     condition.push_back(x.qp_condition);
     growth.push_back(x.linear_growth_per_s);
+    square_root.push_back(x.qp_square_root ? 1 : 0);
   }
   samples.write_vector("time", t).set_units("s");
   auto ph = samples.write_vector("phase", phase);
@@ -64,6 +66,7 @@ void write_walk(Group& run, const gait::WalkResult& r, const gait::GaitSummary& 
   samples.write_vector("qp_active", active).set_units("1");
   samples.write_vector("qp_condition", condition).set_units("1");
   samples.write_vector("linear_growth", growth).set_units("1/s");
+  samples.write_vector("qp_square_root", square_root).set_units("1");
   auto ss = samples.write_vector("sample_status", status);
   ss.set_units("1");
   ss.write_attr_strings("value_names",

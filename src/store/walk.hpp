@@ -8,7 +8,9 @@
 //                            qp_iterations, qp_active (constraints active at the solution),
 //                            qp_condition (cond₂ of the QP's Hessian, estimated within a factor
 //                            n² above; NaN when not factorized), linear_growth (max Re λ of
-//                            the linearization, 1/s), sample_status (the QP's story, for diagnosis)
+//                            the linearization, 1/s), qp_square_root (1: solved again from the
+//                            QR factor, controller.qp_square_root_condition), sample_status
+//                            (the QP's story, for diagnosis)
 //   /runs/0/summary          attributes: status, message, the measured descriptors, E_m, ...
 //   /runs/0/work             Table 2: positive/negative work (4 phases × 6 joints), net and
 //                            active, J

@@ -44,6 +44,19 @@ void expect_set_error(const std::string& arg, const std::string& key, const std:
 
 }  // namespace
 
+// controller.qp_square_root_condition: a number > 0, or ~ (never, the default); a
+// value of 0 is refused with its location and what is expected.
+TEST(ConfigErrors, QpSquareRootConditionIsAPositiveNumberOrNone) {
+  const RunConfig a = load_run_config_text("controller: {qp_square_root_condition: 1e10}\n", "<t>", {});
+  ASSERT_TRUE(a.controller.qdmc.qp_square_root_condition.has_value());
+  EXPECT_EQ(*a.controller.qdmc.qp_square_root_condition, 1e10);
+  const RunConfig b = load_run_config_text("controller: {qp_square_root_condition: ~}\n", "<t>", {});
+  EXPECT_FALSE(b.controller.qdmc.qp_square_root_condition.has_value());
+  EXPECT_FALSE(load_run_config_text("", "<t>", {}).controller.qdmc.qp_square_root_condition.has_value());
+  expect_error([] { load_run_config_text("controller:\n  qp_square_root_condition: 0\n", "<t>", {}); }, "<t>:2:29",
+               "controller.qp_square_root_condition", "got \"0\"; expected a number > 0, or ~ for none");
+}
+
 TEST(ConfigErrors, IsARuntimeError) {
   const ConfigError e("f.yaml:1:2", "body.mass", "got \"x\"; expected a number");
   const std::runtime_error& base = e;

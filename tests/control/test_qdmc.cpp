@@ -276,6 +276,46 @@ TEST(QdmcConstraints, MovesAndAbsoluteAgree) {
   }
 }
 
+// QdmcSettings::square_root_condition: with the threshold at 0 every QP is solved again from
+// the QR factor of [ΓA; Λ]; on these well-conditioned problems (constraints active, with and
+// without move blocks, in moves and in absolute inputs) the answer is the normal equations'.
+TEST(QdmcConstraints, SquareRootFactorGivesTheSameAnswer) {
+  std::mt19937 rng(23);
+  for (const std::vector<int>& blocks : {std::vector<int>{}, doubling_blocks(5)})
+    for (QdmcVariables vars : {QdmcVariables::Moves, QdmcVariables::AbsoluteInputs}) {
+      const Case c{"", 3, 2, 16, 3, {OutputKind::Continuous, OutputKind::EndPoint}, {0, 0}, blocks};
+      QdmcObjectives o(c.nu, c.ny, c.P);
+      MatrixXd S, y_free;
+      VectorXd u_prev;
+      fill_random_problem(rng, c, o, S, y_free, u_prev);
+      y_free *= 0.3;
+      o.y_ref *= 5.0;
+      o.u_min.setConstant(-1.5);
+      o.u_max.setConstant(1.5);
+      o.du_min.setConstant(-0.6);
+      o.du_max.setConstant(0.8);
+      u_prev.setConstant(0.2);
+      QdmcSettings set;
+      set.min_horizon = c.P_min;
+      set.block_lengths = blocks;
+      set.variables = vars;
+      QdmcSolver normal(c.nu, c.ny, c.P, set);
+      set.square_root_condition = 0.0;
+      QdmcSolver root(c.nu, c.ny, c.P, set);
+      const QdmcResult rn = normal.solve(o, S, y_free, u_prev, c.P);
+      const QdmcResult rr = root.solve(o, S, y_free, u_prev, c.P);
+      ASSERT_EQ(rn.status, QpStatus::Solved) << rn.message;
+      ASSERT_EQ(rr.status, QpStatus::Solved) << rr.message;
+      EXPECT_FALSE(rn.square_root);
+      EXPECT_TRUE(rr.square_root);
+      EXPECT_TRUE(rr.qp.kkt_ok);
+      EXPECT_GT(rr.qp.active_count, 0);
+      EXPECT_LT(rel(normal.moves(), root.moves()), 1e-9);
+      EXPECT_LT(rel(normal.u_next(), root.u_next()), 1e-9);
+      EXPECT_NEAR(rr.qp.condition_estimate, rn.qp.condition_estimate, 1e-6 * rn.qp.condition_estimate);
+    }
+}
+
 TEST(QdmcConstraints, InfeasibleOutputLimitIsAStatus) {
   std::mt19937 rng(23);
   const Case c{"", 2, 2, 10, 2, {OutputKind::Continuous, OutputKind::Continuous}, {0, 0}, {}};

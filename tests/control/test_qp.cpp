@@ -690,6 +690,56 @@ TEST(QpStatusTest, ConditionEstimateBracketsTheConditionNumber) {
   }
 }
 
+// solve_with_factor: the factor R of a QR of M (H = MᵀM) gives the same answer as the
+// Cholesky of H on a well-conditioned problem with constraints; on a least-squares problem with
+// cond₂(M) = 1e7 (cond₂(H) = 1e14) it stays accurate where the Cholesky of the formed H does not.
+TEST(QpKnownSolution, GivenFactorMatchesAndStaysAccurateWhenIllConditioned) {
+  {
+    Qp p = make_known(31, 20, 30, 0.3, 0.0);
+    std::mt19937 rng(5);
+    const MatrixXd M = random_matrix(rng, 26, 20);
+    const MatrixXd H = M.transpose() * M;  // a different H, the same constraints
+    const MatrixXd R = Eigen::HouseholderQR<MatrixXd>(M).matrixQR().topRows(20).triangularView<Eigen::Upper>();
+    QpWorkspace a(20, 30), b(20, 30);
+    const QpResult ra = a.solve(H, p.g, p.C, p.c, p.lb, p.ub);
+    const VectorXd x0 = R.triangularView<Eigen::Upper>().solve(R.transpose().triangularView<Eigen::Lower>().solve(p.g));
+    const QpResult rb = b.solve_with_factor(R, x0, H, p.g, p.C, p.c, p.lb, p.ub);
+    ASSERT_EQ(ra.status, QpStatus::Solved);
+    ASSERT_EQ(rb.status, QpStatus::Solved);
+    EXPECT_TRUE(rb.kkt_ok);
+    EXPECT_LE(inf_norm(a.x() - b.x()), 1e-9 * (1.0 + inf_norm(a.x())));
+    EXPECT_NEAR(rb.condition_estimate, ra.condition_estimate, 1e-6 * ra.condition_estimate);
+  }
+  {
+    const int n = 30, rows = 40;
+    std::mt19937 rng(11);
+    const MatrixXd Q1 = Eigen::HouseholderQR<MatrixXd>(random_matrix(rng, rows, rows)).householderQ();
+    const MatrixXd Q2 = Eigen::HouseholderQR<MatrixXd>(random_matrix(rng, n, n)).householderQ();
+    VectorXd sigma(n);
+    for (int i = 0; i < n; ++i) sigma(i) = std::pow(1e7, -static_cast<double>(i) / (n - 1));
+    const MatrixXd U1 = Q1.leftCols(n);
+    const MatrixXd M = U1 * sigma.asDiagonal() * Q2.transpose();
+    const VectorXd E = random_matrix(rng, rows, 1).col(0);
+    const VectorXd x_ref = Q2 * (U1.transpose() * E).cwiseQuotient(sigma);  // argmin ‖Mx − E‖, to ~ε·1e7
+    const MatrixXd H = M.transpose() * M;
+    const VectorXd g = M.transpose() * E;
+    const Eigen::HouseholderQR<MatrixXd> qrM(M);
+    const MatrixXd R = qrM.matrixQR().topRows(n).triangularView<Eigen::Upper>();
+    const VectorXd z = (qrM.householderQ().transpose() * E).head(n);
+    const VectorXd x0 = R.triangularView<Eigen::Upper>().solve(z);  // R⁻¹Qᵀe, neither H nor g formed
+    const MatrixXd C(0, n);
+    const VectorXd c(0), lb = VectorXd::Constant(n, -kInf), ub = VectorXd::Constant(n, kInf);
+    QpWorkspace chol(n, 0), qr(n, 0);
+    const QpResult rc = chol.solve(H, g, C, c, lb, ub);
+    const QpResult rq = qr.solve_with_factor(R, x0, H, g, C, c, lb, ub);
+    ASSERT_EQ(rq.status, QpStatus::Solved);
+    const double err_qr = inf_norm(qr.x() - x_ref) / inf_norm(x_ref);
+    EXPECT_LT(err_qr, 1e-6);
+    EXPECT_GT(rq.condition_estimate, 1e13);
+    if (rc.status == QpStatus::Solved) EXPECT_GT(inf_norm(chol.x() - x_ref) / inf_norm(x_ref), 100.0 * err_qr);
+  }
+}
+
 TEST(QpKkt, ResidualsReportedAndSmall) {
   QpWorkspace ws(50, 100);
   for (unsigned seed = 0; seed < 10; ++seed) {

@@ -233,6 +233,9 @@ TEST(WalkStart, FileHoldsEachSamplesConditionAndFastestMode) {
   store::File f(rec.path, store::FileMode::kReadOnly);
   const auto cond = f.open_dataset("runs/0/samples/qp_condition").read<double>().data;
   const auto growth = f.open_dataset("runs/0/samples/linear_growth").read<double>().data;
+  const auto root = f.open_dataset("runs/0/samples/qp_square_root").read<std::int64_t>().data;
+  ASSERT_EQ(root.size(), rec.walk.samples.size());
+  for (auto x : root) EXPECT_EQ(x, 0);  // off by default
   ASSERT_EQ(cond.size(), rec.walk.samples.size());
   ASSERT_EQ(growth.size(), rec.walk.samples.size());
   for (std::size_t i = 0; i < cond.size(); ++i) {
