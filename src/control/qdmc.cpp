@@ -313,13 +313,13 @@ void QdmcSolver::build_objective_structured(const QdmcObjectives& o,
 
 // ---- objective: dense reference ------------------------------------------------------------
 
-void QdmcSolver::build_objective_dense(const QdmcObjectives& o,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& S,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& y_free, int P) {
-  const int nu = nu_, nb = nb_, n = n_, Pe = P_eff_;
+// ΓA and Γe (Eqs. 3b, 4, 8, 12) in rows r·P_eff + m − 1: every sample of a continuous output,
+// the end sample of an end point, zero rows for the rest (and for zero weights).
+void QdmcSolver::weighted_rows(const QdmcObjectives& o, const Eigen::Ref<const Eigen::MatrixXd>& S,
+                               const Eigen::Ref<const Eigen::MatrixXd>& y_free, int P, Eigen::Ref<Eigen::MatrixXd> A,
+                               Eigen::Ref<Eigen::VectorXd> e) const {
+  const int nu = nu_, nb = nb_, Pe = P_eff_;
   const int* j = block_start_.data();
-  auto A = A_dense_.topLeftCorner(ny_ * Pe, n);  // ΓA (Eqs. 3b, 8, 12)
-  auto e = e_dense_.head(ny_ * Pe);              // Γe (Eq. 4)
   A.setZero();
   e.setZero();
   for (int r = 0; r < ny_; ++r) {
@@ -335,6 +335,15 @@ void QdmcSolver::build_objective_dense(const QdmcObjectives& o,
           A(row, s * nb + b) = out.weight * S(r, (m - j[b] - 1) * nu + s);
     }
   }
+}
+
+void QdmcSolver::build_objective_dense(const QdmcObjectives& o,
+                                       const Eigen::Ref<const Eigen::MatrixXd>& S,
+                                       const Eigen::Ref<const Eigen::MatrixXd>& y_free, int P) {
+  const int nu = nu_, nb = nb_, n = n_, Pe = P_eff_;
+  auto A = A_dense_.topLeftCorner(ny_ * Pe, n);  // ΓA (Eqs. 3b, 8, 12)
+  auto e = e_dense_.head(ny_ * Pe);              // Γe (Eq. 4)
+  weighted_rows(o, S, y_free, P, A, e);
   auto H = H_.topLeftCorner(n, n);
   H.noalias() = A.transpose() * A;
   g_.head(n).noalias() = A.transpose() * e;
@@ -359,9 +368,8 @@ Eigen::MatrixXd QdmcSolver::dense_dynamic_matrix(const Eigen::Ref<const Eigen::M
 
 // ---- square-root factor (QdmcSettings::square_root_condition) ---------------------------------
 
-// [M | e] = [ΓA Γe; Λ 0] in the QP's variables (the rows of the dense path's ΓA with weight, one
-// per continuous output and sample and one per end point, then one λ_s row per input and
-// block; for AbsoluteInputs, Δu = D v − d₀: e gains M d₀ and M's columns are differenced as
+// [M | e] = [ΓA Γe; Λ 0] in the QP's variables (the dense path's rows of ΓA and Γe, then one
+// λ_s row per input and block; for AbsoluteInputs, Δu = D v − d₀: e gains M d₀ and M's columns are differenced as
 // to_absolute differences H's), so that MᵀM and Mᵀe are the H and g that solve() formed
 // (Eqs. 11a, 13); then Householder reflections in place turn it into [R z; 0 ·] (R upper
 // triangular in M's top n rows, z = Qᵀe in its last column) and x0 = R⁻¹ z, the least-squares
@@ -370,28 +378,14 @@ void QdmcSolver::square_root_factor(const QdmcObjectives& o, const Eigen::Ref<co
                                     const Eigen::Ref<const Eigen::MatrixXd>& y_free,
                                     const Eigen::Ref<const Eigen::VectorXd>& u_prev, int P) {
   const int nu = nu_, nb = nb_, n = n_, Pe = P_eff_;
-  const int* j = block_start_.data();
-  int rows = n;
-  for (int r = 0; r < ny_; ++r)
-    if (o.outputs[r].weight > 0.0) rows += o.outputs[r].kind == OutputKind::EndPoint ? 1 : Pe;
+  const int rows = ny_ * Pe + n;
   if (M_.rows() < rows || M_.cols() < n + 1)  // allocates (first use, or a larger problem)
     M_.resize(std::max<Eigen::Index>(rows, M_.rows()), std::max<Eigen::Index>(n + 1, M_.cols()));
   if (x0_.size() < n) x0_.resize(n_max_);
   auto M = M_.topLeftCorner(rows, n + 1);  // column n: e
-  M.setZero();
-  int row = 0;
-  for (int r = 0; r < ny_; ++r) {
-    const OutputObjective& out = o.outputs[r];
-    if (!(out.weight > 0.0)) continue;
-    const int k_end = out.kind == OutputKind::EndPoint ? end_sample(out, P) : 0;
-    for (int m = 1; m <= Pe; ++m) {
-      if (out.kind == OutputKind::EndPoint && m != k_end) continue;
-      for (int b = 0; b < nb && j[b] < m; ++b)
-        for (int s = 0; s < nu; ++s) M(row, s * nb + b) = out.weight * S(r, (m - j[b] - 1) * nu + s);
-      M(row, n) = out.weight * (o.y_ref(r, m - 1) - y_free(r, m - 1));
-      ++row;
-    }
-  }
+  weighted_rows(o, S, y_free, P, M.topLeftCorner(ny_ * Pe, n), M.col(n).head(ny_ * Pe));
+  M.bottomRows(n).setZero();
+  int row = ny_ * Pe;
   for (int s = 0; s < nu; ++s)
     for (int b = 0; b < nb; ++b) M(row++, s * nb + b) = o.move_suppression(s);
   if (settings_.variables == QdmcVariables::AbsoluteInputs) {

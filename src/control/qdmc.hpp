@@ -209,6 +209,9 @@ class QdmcSolver {
                          const Eigen::Ref<const Eigen::MatrixXd>& y_free,
                          const Eigen::Ref<const Eigen::VectorXd>& u_prev);
   void to_absolute(const QdmcObjectives& o, const Eigen::Ref<const Eigen::VectorXd>& u_prev);
+  void weighted_rows(const QdmcObjectives& o, const Eigen::Ref<const Eigen::MatrixXd>& S,
+                     const Eigen::Ref<const Eigen::MatrixXd>& y_free, int P, Eigen::Ref<Eigen::MatrixXd> A,
+                     Eigen::Ref<Eigen::VectorXd> e) const;
   void square_root_factor(const QdmcObjectives& o, const Eigen::Ref<const Eigen::MatrixXd>& S,
                           const Eigen::Ref<const Eigen::MatrixXd>& y_free, const Eigen::Ref<const Eigen::VectorXd>& u_prev,
                           int P);
