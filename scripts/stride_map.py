@@ -55,7 +55,6 @@ finite differences are not valid.
 """
 import argparse
 import concurrent.futures
-import itertools
 import json
 import math
 import os
@@ -133,8 +132,7 @@ class Walker:
         if not 1 <= args.toe_off <= len(t):
             raise StrideMapError(f"{args.walk} has {len(t)} toe-offs; --toe-off {args.toe_off} was asked")
         self.t_toe_off = float(t[args.toe_off - 1])
-        self.count = 0
-        self._ids = itertools.count(1)  # file names, unique across the pool's threads
+        self.count = 0  # walks run so far; also their files' names (under the lock: the pool's threads)
         self._lock = threading.Lock()
         self.worst_condition = (float("nan"), float("nan"), False)  # (cond, t_s, from a QR factor)
 
@@ -145,9 +143,9 @@ class Walker:
             return
         t = g["samples/time"][:]
         c = g["samples/qp_condition"][:][t < t_end - 1e-9]
-        if len(c) == 0 or not np.any(np.isfinite(c)):
+        if len(c) == 0 or np.all(np.isnan(c)):
             return
-        i = int(np.nanargmax(c))
+        i = int(np.nanargmax(c))  # c is a prefix of the samples (t increases): i indexes them too
         root = bool(g["samples/qp_square_root"][i]) if "samples/qp_square_root" in g else False
         with self._lock:
             if not (self.worst_condition[0] >= c[i]):
@@ -156,8 +154,9 @@ class Walker:
     def walk(self, dz, steps, trace=False):
         """Heel-contact times, toe-off times and z at each toe-off (from 0) of the walk from the
         start + dz; with trace, also its trajectory (time, q) and the steps' planned T."""
-        i = next(self._ids)
-        self.count = max(self.count, i)
+        with self._lock:
+            self.count += 1
+            i = self.count
         out = os.path.join(self.tmp, f"walk_{i}.h5")
         sets = ["initial_state.posture=recorded", f"initial_state.recorded.file={os.path.abspath(self.args.walk)}",
                 f"initial_state.recorded.toe_off={self.args.toe_off}",

@@ -598,8 +598,8 @@ QdmcResult QdmcSolver::solve(const QdmcObjectives& objectives,
   res.warm_start = settings_.warm_start && n_ == prev_n_ && m_ == prev_m_;
   res.qp = qp_.solve(H_.topLeftCorner(n_, n_), g_.head(n_), C_.topLeftCorner(m_, n_),
                      c_.head(m_), lb_.head(n_), ub_.head(n_), settings_.qp, res.warm_start);
-  if (!(res.qp.condition_estimate <= settings_.square_root_condition) && !std::isnan(res.qp.condition_estimate) &&
-      settings_.square_root_condition < kInf) {
+  // above the threshold, or +∞ (a failed Cholesky); NaN (not factorized) compares false
+  if (settings_.square_root_condition < kInf && res.qp.condition_estimate > settings_.square_root_condition) {
     square_root_factor(objectives, S, y_free, u_prev, P);
     res.qp = qp_.solve_with_factor(M_.topLeftCorner(n_, n_), x0_.head(n_), H_.topLeftCorner(n_, n_), g_.head(n_),
                                    C_.topLeftCorner(m_, n_), c_.head(m_), lb_.head(n_), ub_.head(n_), settings_.qp,

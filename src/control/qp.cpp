@@ -100,7 +100,6 @@ QpConstraintId QpWorkspace::decode(int code) const {
 // H = UᵀU by an up-looking Cholesky (U built in J_), then J0_ = U⁻¹ column by column.
 bool QpWorkspace::factorize(const Eigen::Ref<const Eigen::MatrixXd>& H, int n) {
   auto U = J_.topLeftCorner(n, n);
-  auto X = J0_.topLeftCorner(n, n);
   double max_diag = 0.0;
   condition_ = std::numeric_limits<double>::quiet_NaN();
   for (int j = 0; j < n; ++j) max_diag = std::max(max_diag, H(j, j));

@@ -1,5 +1,4 @@
 #pragma once
-#include <limits>
 // Walking: the phase machine of Sects. 2.2 and 2.4 driving the QDMC global controller.
 //
 //   swing ──(swing foot touches down: heel contact, HC)──▶ landing
@@ -16,6 +15,7 @@
 // Falls (hip too low, trunk past its limit, a knee, the hip or the head at the ground) end
 // the run with status "fell"; a numerical failure with status "failed".
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
