@@ -264,6 +264,10 @@ controller:
   swing_foot_predicted_in_air: false   # not in the paper: the swing phase's free response lets the
                              # swing foot pass through the ground, as its linearization (foot in
                              # the air) does (false: it lands, as in the plant)
+  swing_prediction_ends_at_touch_down: false  # not in the paper: the swing phase's prediction
+                             # stops at the swing foot's first touch-down and holds its outputs
+                             # there (the end points are for the heel contact; false: it goes on
+                             # past the landing, the floor turning the foot flat)
   replan_swing: false        # re-run App. B at every swing sample (the swing's end follows the body)
   swing_without_reachable_contact: false   # not in the paper: swing on the previous plan when App. B cannot reach the heel contact (false: fell)
   swing_ends_at_rest: true   # the swing ends when a swing-foot point comes to rest in front of the

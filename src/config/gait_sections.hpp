@@ -234,6 +234,9 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.field("swing_foot_predicted_in_air", c.swing_foot_predicted_in_air,
           "not in the paper: in the swing phase the free response lets the swing foot pass through the ground, "
           "as the linearization (swing foot in the air) does");
+  v.field("swing_prediction_ends_at_touch_down", c.swing_prediction_ends_at_touch_down,
+          "not in the paper: in the swing phase the prediction stops at the swing foot's first touch-down "
+          "and holds its outputs there for the rest of the horizon (the end points are for the heel contact)");
   v.field("swing_ends_at_rest", c.swing_ends_at_rest,
           "the swing ends when a swing-foot point comes to rest in front of the stance foot (the paper's "
           "Sect. 2.1: zero velocity); false: at its first touch-down there");

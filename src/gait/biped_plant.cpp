@@ -153,18 +153,37 @@ void BipedPlant::linearize(const State& st, const Eigen::Ref<const Eigen::Vector
 }
 
 bool BipedPlant::advance(State& st, const Eigen::Ref<const Eigen::VectorXd>& u, double dt_s) {
-  auto& s = static_cast<BipedState&>(st).s;
+  auto& bs = static_cast<BipedState&>(st);
+  if (bs.held) return true;  // stopped at a touch-down: the state, and so the outputs, stay
+  auto& s = bs.s;
   const model::PlantInput in = plant_input(u);
-  return plant_.advance(s, in, dt_s).status == plant::AdvanceStatus::kOk;
+  if (!any_until_touch_down_) return plant_.advance(s, in, dt_s).status == plant::AdvanceStatus::kOk;
+  // Stop at the first touch-down of a masked point: advance event by event to the sample's end.
+  const double t_end_s = s.t_s + dt_s;
+  while (s.t_s < t_end_s) {
+    events_.clear();
+    if (plant_.advance(s, in, t_end_s - s.t_s, &events_, /*stop_at_event=*/true).status != plant::AdvanceStatus::kOk)
+      return false;
+    for (int i = 0; i < events_.count; ++i) {
+      const plant::ContactEvent& e = events_.events[static_cast<std::size_t>(i)];
+      if (until_touch_down_[static_cast<std::size_t>(e.point)] && e.from == model::ContactMode::kAir &&
+          e.to != model::ContactMode::kAir) {
+        bs.held = true;
+        return true;
+      }
+    }
+    if (events_.count == 0) break;  // reached the end without an event
+  }
+  return true;
 }
 
 void BipedPlant::copy_state(const State& src, State& dst) const {
-  static_cast<BipedState&>(dst).s = static_cast<const BipedState&>(src).s;
+  static_cast<BipedState&>(dst) = static_cast<const BipedState&>(src);
 }
 
 std::unique_ptr<control::ControlledPlant::State> BipedPlant::clone_state(const State& s) const {
   auto p = std::make_unique<BipedState>();
-  p->s = static_cast<const BipedState&>(s).s;
+  *p = static_cast<const BipedState&>(s);
   return p;
 }
 

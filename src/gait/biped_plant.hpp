@@ -21,6 +21,9 @@ namespace biped::gait {
 
 struct BipedState : control::ControlledPlant::State {
   plant::PlantState s;
+  // A prediction that has stopped at a touch-down (set_predict_until_touch_down): advance()
+  // leaves the state where it is, so its outputs are held.
+  bool held = false;
 };
 
 class BipedPlant : public control::ControlledPlant {
@@ -42,6 +45,15 @@ class BipedPlant : public control::ControlledPlant {
   // the ground while they are in the air (plant::Plant::set_no_touch_down): the swing foot,
   // so that the free response agrees with the linearization, which has it in the air.
   void set_predict_in_air(const std::array<bool, model::kNumContacts>& mask) { plant_.set_no_touch_down(mask); }
+  // Contact points at whose first touch-down (air to a ground mode) the PREDICTION stops:
+  // advance() ends at that event, and every later advance() of that state leaves it there, so
+  // the outputs after it are the touch-down's (the swing foot: its end points are for the
+  // heel contact, not for the posture after the floor has turned the foot flat).
+  void set_predict_until_touch_down(const std::array<bool, model::kNumContacts>& mask) {
+    until_touch_down_ = mask;
+    any_until_touch_down_ = false;
+    for (bool b : mask) any_until_touch_down_ = any_until_touch_down_ || b;
+  }
 
   void linearize(const State& s, const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::MatrixXd> A_c,
                  Eigen::Ref<Eigen::MatrixXd> B_c, Eigen::Ref<Eigen::MatrixXd> C) override;
@@ -66,6 +78,9 @@ class BipedPlant : public control::ControlledPlant {
   std::vector<ResolvedOutput> outputs_;
   std::array<bool, 2> stance_{};
   std::array<bool, model::kNumContacts> as_air_{};
+  std::array<bool, model::kNumContacts> until_touch_down_{};
+  bool any_until_touch_down_ = false;
+  plant::EventBuffer events_;  // the touch-downs of one advance (fixed capacity: no allocation)
 };
 
 }  // namespace biped::gait

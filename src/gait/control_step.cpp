@@ -121,6 +121,7 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   I.plant.set_outputs(I.padded, p.stance);
   I.plant.set_linearize_as_air(p.linearize_as_air);
   I.plant.set_predict_in_air(p.predict_in_air);
+  I.plant.set_predict_until_touch_down(p.predict_until_touch_down);
   I.qdmc.set_min_horizon(p.min_horizon);
   I.qdmc.set_step_response_method(p.step_response, I.spec.step_response_delta_Nm);
   I.qdmc.set_linearization_point(p.linearization, p.phase_start);

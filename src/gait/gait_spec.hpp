@@ -240,6 +240,14 @@ struct ControllerSpec {
   // the torques held the free response lands the foot within the horizon from early in the
   // swing on, and y* + AΔu then adds in-air corrections to a landed foot (README "Walking").
   bool swing_foot_predicted_in_air = false;
+  // Not in the paper (session 15): in the swing phase the prediction (free response y* and the
+  // refinements' planned runs) stops at the swing foot's first touch-down, and its outputs are
+  // held there for the rest of the horizon. The swing ends at the heel contact, and the end
+  // points are meant for that instant; with the foot landing inside the horizon the
+  // prediction otherwise hands them the posture after the floor has turned the foot flat,
+  // which the linear model (foot in the air) does not have (README "How steady, over the
+  // starts").
+  bool swing_prediction_ends_at_touch_down = false;
   int move_blocks = 0;  // 0: no blocking; else moves grouped into this many blocks per input
   plant::IntegratorSettings prediction;  // the free response's integrator
 };

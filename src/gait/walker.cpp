@@ -390,6 +390,11 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     prob.stance = stance_flags();
     prob.linearize_as_air = {};
     prob.predict_in_air = {};
+    prob.predict_until_touch_down = {};
+    if (phase == Phase::kSwing && ctrl.swing_prediction_ends_at_touch_down) {
+      prob.predict_until_touch_down[model::heel_of(swing)] = true;
+      prob.predict_until_touch_down[model::ball_of(swing)] = true;
+    }
     if (phase == Phase::kSwing && ctrl.swing_foot_predicted_in_air) {
       prob.predict_in_air[model::heel_of(swing)] = true;
       prob.predict_in_air[model::ball_of(swing)] = true;

@@ -2,6 +2,7 @@
 // CoM radial velocity against an independent finite difference.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -218,6 +219,55 @@ TEST(GaitOutputs, ClosedFormOutputJacobianRowsMatchDifferences) {
         EXPECT_NEAR(C(static_cast<int>(i), k), fd, 1e-8) << "output " << i << " state " << k << " trial " << trial;
       }
   }
+}
+
+// BipedPlant::set_predict_until_touch_down: a prediction stops at a masked point's first
+// touch-down and then stays there. A drop of the standing body from h lands its soles after
+// the free-fall time √(2h/g) (the soft contact's force is zero until penetration), so the
+// held state is at that time; a further advance leaves it (and so every output) bit for bit.
+TEST(GaitOutputs, PredictionUntilTouchDownStopsAtTheLandingAndHoldsThere) {
+  const model::Model m = model::default_model();
+  const double h = 0.05;
+  gait::BipedPlant plant(m, plant::IntegratorSettings{});
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(plant.num_inputs());
+  gait::BipedState st;
+  st.s = plant::make_state(m, model::standing_posture(m, h), model::VecQd::Zero(), 0.0);
+  const gait::BipedState start = st;
+
+  // unmasked: the advance runs to its end, through the landing
+  gait::BipedState free = start;
+  ASSERT_TRUE(plant.advance(free, u, 0.2));
+  EXPECT_FALSE(free.held);
+  EXPECT_DOUBLE_EQ(free.s.t_s, 0.2);
+
+  std::array<bool, model::kNumContacts> mask{};
+  mask[model::kHeelR] = true;
+  mask[model::kBallR] = true;
+  plant.set_predict_until_touch_down(mask);
+  ASSERT_TRUE(plant.advance(st, u, 0.2));
+  EXPECT_TRUE(st.held);
+  EXPECT_NEAR(st.s.t_s, std::sqrt(2 * h / m.gravity_m_per_s2), 1e-5);
+  EXPECT_TRUE(st.s.contact.mode[model::kHeelR] != model::ContactMode::kAir ||
+              st.s.contact.mode[model::kBallR] != model::ContactMode::kAir);
+
+  const gait::BipedState landed = st;
+  ASSERT_TRUE(plant.advance(st, u, 0.015));
+  EXPECT_EQ(st.s.t_s, landed.s.t_s);
+  for (int i = 0; i < model::kNx; ++i) EXPECT_EQ(st.s.x[i], landed.s.x[i]) << i;
+
+  // a copy carries the hold; the start it was copied from does not have it
+  gait::BipedState copy;
+  plant.copy_state(st, copy);
+  EXPECT_TRUE(copy.held);
+  plant.copy_state(start, copy);
+  EXPECT_FALSE(copy.held);
+
+  // the mask cleared: the same start runs through the landing again, as unmasked
+  plant.set_predict_until_touch_down({});
+  gait::BipedState again = start;
+  ASSERT_TRUE(plant.advance(again, u, 0.2));
+  EXPECT_FALSE(again.held);
+  for (int i = 0; i < model::kNx; ++i) EXPECT_EQ(again.s.x[i], free.s.x[i]) << i;
 }
 
 }  // namespace
