@@ -6,7 +6,7 @@
 #   build/biped simulate configs/basic_gait.yaml --json
 #
 # Status (see README "Walking"): from this start the controller walks all 10 cycles, as it
-# does from 104 of 169 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py; the closed
+# does from 121 of 169 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py; the closed
 # loop is chaotic, so one walk is one sample). The start is session 4's walking start
 # (1.25 m/s x 15 deg, which the experiments keep) moved to 1.275 m/s in session 9: with the
 # thigh-rate objective 1.25 m/s walks in one of two rounding-level variants and falls after 7
@@ -56,18 +56,25 @@ gait:
   trunk_angle: 0             # deg
   cycles: 10
   # Two objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
-  # defaults), each at the weight of Table C2's objectives of its phase: the back knee flexed
-  # at the end of double support (human toe-off ≈ 40°), without which the swing starts with
-  # the toe on the ground; and the swing ankle at App. B's posture (0°) at heel contact,
-  # without which the controller holds it dorsiflexed and the foot lands at 45° and slaps
-  # down. A third, the stance foot kept flat in the swing phase (sessions 2-3: without it the
+  # defaults): the back knee flexed at the end of double support (human toe-off ≈ 40°), at the
+  # weight of Table C2's push-off objectives, without which the swing starts with the toe on
+  # the ground; and the swing ankle at App. B's posture (0°) at heel contact, without which
+  # the controller holds it dorsiflexed and the foot lands at 45° and slaps down. The ankle's
+  # weight is γ 1000 since session 15 (100 before), between Table C2's swing end points (knee
+  # 200, femur 2000; with this ankle they set where App. B puts the heel): of 100, 300, 1000
+  # and 3000 over the 169 starts, 1000 walks the most, in both rounding-level variants (121
+  # and 121 against 104 and 104), with the fewest flights and the least stride-to-stride
+  # change. The ankle still lands about 11° dorsiflexed, at 100, 1000 or 10000: the free
+  # response lands the foot before the horizon ends and the floor turns it flat, so the QP
+  # dorsiflexes the foot in the air against that (README "How steady, over the starts").
+  # A third, the stance foot kept flat in the swing phase (sessions 2-3: without it the
   # stance ankle became a lever for the swing objectives), is off since session 4: with the
   # stance ankle restarted from zero at toe-off it only shortens the walks (49 starts: 9.7-10.0
   # good steps with it at γ 100, 12.3-13.1 without).
   back_knee_flexion_at_toe_off: 35   # deg
   back_knee_weight: 100              # γ per rad
   stance_foot_flat_weight: 0         # γ per rad: off since session 4 (README "Walking")
-  swing_ankle_weight: 100            # γ per rad (reference: swing_ankle_at_contact, 0°)
+  swing_ankle_weight: 1000           # γ per rad (reference: swing_ankle_at_contact, 0°)
   # Table C2's push-off objectives and two more, not in the paper: (1) the CoM's velocity along
   # the front leg (from its ankle) held at 0 through double support, at the weight of Table
   # C2's push-off objectives. App. B plans the swing as the CoM on a circle about that ankle;

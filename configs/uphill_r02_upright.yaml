@@ -48,7 +48,8 @@ gait:
   trunk_angle: 0             # deg
   cycles: 10
   # Two objectives NOT in Table C2 (README "Walking"; 0 switches them off, as in the code's
-  # defaults), each at the weight of Table C2's objectives of its phase: the back knee flexed
+  # defaults; the first at the weight of Table C2's push-off objectives, the second at γ 1000
+  # since session 15, as in configs/basic_gait.yaml): the back knee flexed
   # at the end of double support (human toe-off ≈ 40°), without which the swing starts with
   # the toe on the ground; and the swing ankle at App. B's posture (0°) at heel contact,
   # without which the controller holds it dorsiflexed and the foot lands at 45° and slaps
@@ -59,7 +60,7 @@ gait:
   back_knee_flexion_at_toe_off: 35   # deg
   back_knee_weight: 100              # γ per rad
   stance_foot_flat_weight: 0         # γ per rad: off since session 4 (README "Walking")
-  swing_ankle_weight: 100            # γ per rad (reference: swing_ankle_at_contact, 0°)
+  swing_ankle_weight: 1000           # γ per rad (reference: swing_ankle_at_contact, 0°; session 15)
   push_off:                          # as configs/basic_gait.yaml: Table C2 + the radial velocity + the back thigh rate
     objectives:
       - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}

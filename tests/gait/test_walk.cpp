@@ -33,8 +33,9 @@ gait::WalkResult basic_walk(const std::function<void(config::RunConfig&)>& edit,
 using biped::testing::sample_at;
 }  // namespace
 
-// The first swing: S within 10 % of the commanded 0.75 m (measured 0.765 m), heel contact
-// within 15 % of the reconstructed step time (measured 0.499 s against 0.484 s).
+// The first swing: S within 10 % of the commanded 0.75 m (measured 0.761 m; session 14's gait
+// 0.765), heel contact within 15 % of the reconstructed step time (measured 0.493 s against
+// 0.484 s).
 TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   const gait::WalkResult r = first_steps(0.6);
   ASSERT_GE(r.steps.size(), 1u) << r.status << ": " << r.message;
@@ -47,8 +48,9 @@ TEST(GaitWalk, FirstStepLandsAtTheCommandedLength) {
   EXPECT_LT(s.planned_step_time_s, 0.6);
 }
 
-// Double support and the second swing: the second step within 10 % of S (measured 0.710 m)
-// after the first push-off (V_TO measured 1.268 m/s against 1.25; session 8's gait 1.242, at
+// Double support and the second swing: the second step within 10 % of S (measured 0.732 m)
+// after the first push-off (V_TO measured 1.189 m/s against 1.25; session 14's gait 1.268,
+// session 8's 1.242, at
 // the sample time 0.03 s 1.120, a transient from the start: the three-cycle test below checks
 // V_TO over the walk).
 TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
@@ -61,8 +63,9 @@ TEST(GaitWalk, SecondStepLandsAtTheCommandedLength) {
 }
 
 // Issue 4: a three-cycle walk completes without falling, every step within 10 % of the
-// commanded S (measured 0.710-0.765 m over the 8 steps, session 9) and the push-offs after
-// the first within 10 % of the commanded V_TO on average (measured 1.28 m/s), with a summary
+// commanded S (measured 0.717-0.761 m over the 8 steps, session 15; 0.710-0.765 in session 9)
+// and the push-offs after the first within 10 % of the commanded V_TO on average (measured
+// 1.26 m/s), with a summary
 // over the cycles.
 TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   config::RunConfig c = basic_config();
@@ -89,9 +92,9 @@ TEST(GaitWalk, BasicGaitWalksThreeCycles) {
   EXPECT_NEAR(g.step_length_m, 0.75, 0.075);
   EXPECT_GT(g.mean_speed_m_per_s, 0.5);
   // ... and it is a walk: no flight phase (gait/flight.hpp) that could pass for a swing. The
-  // one measured is a 20 ms hop at the end of a double support (t = 2.838 s; session 8's gait: one
-  // of 27 ms at 0.683 s); the passive-ankle walk's push-off launches flights of 0.17-0.19 s
-  // (README "Reproduction").
+  // longest measured is a 35 ms hop at the end of the first double support (t = 0.663 s;
+  // session 14's gait: 20 ms at 2.838 s; session 8's: 27 ms at 0.683 s); session 11's
+  // passive-ankle walk's push-off launched flights of 0.17-0.19 s (README "Reproduction").
   for (const gait::FlightPhase& f : g.flights.phases)
     EXPECT_LT(f.duration_s, 0.05) << "flight from t = " << f.t_start_s << " s";
 }

@@ -106,9 +106,11 @@ with tempfile.TemporaryDirectory() as tmp:
     assert walk_robustness.swing_flight_knee(dd, path) is None
 if run["status"] == "walked":
     assert d["walked_means"]["E_m"]["mean"] == run["E_m"] and d["walked_means"]["E_m"]["sem"] == 0.0
-# a push-off launch: the passive-ankle walk (README "Reproduction") flies after its first push-off
-# over the passive foot; the run's push_off_launch is that push-off's swing_report.py row
-pa = os.path.join(root, "configs", "passive_ankle.yaml")
+# a push-off launch: the passive-ankle walk with T and V_TO commanded (README "Reproduction")
+# flies 0.24 s after its first push-off over the passive foot (session 15; until then the
+# passive-ankle walk with S and V_TO did, which no longer flies from this start); the run's
+# push_off_launch is that push-off's swing_report.py row
+pa = os.path.join(root, "configs", "passive_ankle_T_V.yaml")
 r = subprocess.run([sys.executable, script, pa, "--speeds", "1.25", "--angles", "15", "--jobs", "1", "--json",
                     "--biped", biped], capture_output=True, text=True)
 assert r.returncode == 0, r.stderr
