@@ -255,6 +255,10 @@ controller:
                              # n - 1 samples in a row shift the last prediction (README "Performance")
   output_jacobian_along_free_response: false   # not in the paper: S_i = C(x*_i) W_i, the
                              # output Jacobian at the free response's i-th state (false: at x(k))
+  free_response_along_last_plan: false   # not in the paper: y* is the nonlinear run along the
+                             # inputs the previous sample planned, less the linear model's
+                             # response to them, in the swing phase (false: inputs held, the paper's)
+  push_off_free_response_along_last_plan: false   # the same in double support
   drop_limits_when_infeasible: false   # a QP the output limits make infeasible is solved again
                              # without them (false: the paper's scheme, inputs held)
   qp_square_root_condition: ~   # not in the paper: a QP whose Hessian's condition (estimated,

@@ -225,6 +225,12 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.field("output_jacobian_along_free_response", c.output_jacobian_along_free_response,
           "not in the paper: step responses S_i = C(x*_i) W_i with the output Jacobian at the free "
           "response's state after i samples (false: C at x(k), the paper's)");
+  v.field("free_response_along_last_plan", c.free_response_along_last_plan,
+          "not in the paper: the free response is the nonlinear run along the inputs the previous "
+          "sample planned, less the linear model's response to them, in the swing phase (false: inputs "
+          "held, the paper's)");
+  v.field("push_off_free_response_along_last_plan", c.push_off_free_response_along_last_plan,
+          "the same in double support");
   v.field("drop_limits_when_infeasible", c.drop_limits_when_infeasible,
           "a QP the output limits make infeasible is solved again without them (else the inputs are held)");
   v.optional_number("qp_square_root_condition", c.qp_square_root_condition, Unit::kNone, Range::positive(),

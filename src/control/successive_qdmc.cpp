@@ -60,6 +60,9 @@ SuccessiveQdmc::SuccessiveQdmc(ControlledPlant& plant, int P_max, QdmcSettings s
   A_tmp_.setZero(nx, nx);
   B_tmp_.setZero(nx, nu);
   C_all_.setZero(ny, nx * P_max);
+  plan_u_.setZero(nu, P_max);
+  u_base_.setZero(nu, P_max);
+  du_base_.setZero(nu);
 }
 
 SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
@@ -91,6 +94,10 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
                      reused_in_a_row_ < refresh_ - 1 && Pe <= y_hat_cols_ - 1 &&
                      (u_prev.array() == u_applied_.array()).all();
   const bool along = c_along_ && linearized && !reuse;
+  const bool from_plan = along_plan_ && linearized && !reuse && !along && outputs_unchanged_ && plan_cols_ > 1 &&
+                         (u_prev.array() == plan_u_.col(0).array()).all();
+  const int plan_cols = plan_cols_;
+  plan_cols_ = 0;
   y_hat_cols_ = 0;
   // kPhaseStart: the phase's model, kept (held) or taken now for P_max samples (keep)
   // (outputs changed within the phase: the same point, x and u of the phase's first sample)
@@ -148,7 +155,21 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   } else {
     reused_in_a_row_ = 0;
     auto hold = [&](int) { return u_prev; };
-    if (!along) {
+    if (from_plan) {
+      // the last plan shifted by the sample it applied: u_b(m) = u_{k−1}(k+m), held past its end
+      for (int m = 0; m < Pe; ++m) u_base_.col(m) = plan_u_.col(m + 1 < plan_cols ? m + 1 : plan_cols - 1);
+      auto base = [&](int m) { return Eigen::Ref<const Eigen::VectorXd>(u_base_.col(m)); };
+      done = run_open_loop(state, Pe, dt_s, y_free_, base);
+      if (done == Pe) {
+        // y* = y_b − Σ_{j ≤ m} S_{m−j+1} Δu_b(j) (S_.middleCols(i·nu, nu) is S_{i+1})
+        for (int j = 0; j < Pe; ++j) {
+          du_base_ = u_base_.col(j) - (j == 0 ? u_prev : u_base_.col(j - 1));
+          if ((du_base_.array() == 0.0).all()) continue;
+          for (int m = j; m < Pe; ++m) y_free_.col(m).noalias() -= S_.middleCols((m - j) * nu, nu) * du_base_;
+        }
+        res.free_response_along_plan = true;
+      }
+    } else if (!along) {
       done = run_open_loop(state, Pe, dt_s, y_free_, hold);
     } else {
       const int nx = plant_.num_states();
@@ -237,6 +258,17 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   res.times.matrices_s = res.qdmc.matrices_s;
   res.times.qp_s = res.qdmc.qp_s;
   P_eff_ = Pe;
+  if (along_plan_ && res.qdmc.status == QpStatus::Solved) {
+    // this plan's inputs u(k+m) = u(k−1) + Σ_{b: j_b ≤ m} Δu_b, for the next sample to start from
+    const auto mv = solver_.moves();
+    const int nb = static_cast<int>(mv.size()) / nu;
+    for (int m = 0; m < Pe; ++m) {
+      plan_u_.col(m) = u_prev;
+      for (int b = 0; b < nb && solver_.block_start(b) <= m; ++b)
+        for (int s = 0; s < nu; ++s) plan_u_(s, m) += mv[s * nb + b];
+    }
+    plan_cols_ = Pe;
+  }
   if (refresh_ > 1 && linearized && res.qdmc.status == QpStatus::Solved) {
     // ŷ(k+j | k) = y*(k+j) + S_j Δu(k): what the next sample's reuse starts from
     du_applied_ = u_next_ - u_prev;

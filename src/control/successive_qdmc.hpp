@@ -62,6 +62,7 @@ struct SampleResult {
   int free_response_samples = 0;  // samples of y* computed (< P_eff when advance failed)
   bool limits_dropped = false;    // the QP was infeasible and was solved again without output limits
   bool free_response_reused = false;  // y* from the previous prediction (set_free_response_refresh)
+  bool free_response_along_plan = false;  // y* from the run along the last plan (set_free_response_along_last_plan)
   // The fastest mode of the linearization at x(k) (kPhaseStart: of the phase's kept one):
   // max Re λ(A_c), 1/s (NaN for kNonlinear
   // step responses or when the eigenvalues do not converge). A mode at σ > 0 grows e^{σ P Δt}
@@ -137,6 +138,20 @@ class SuccessiveQdmc {
   // linearize() per horizon sample (their time, and the step responses', count as the free
   // response's in SampleTimes); only with linearized step responses.
   void set_output_jacobian_along_free_response(bool on) { c_along_ = on; }
+  // The free response from the last sample's plan (not in the paper; session 15). Step 3
+  // integrates the nonlinear plant from x(k) with the inputs that the previous sample planned
+  // for k, k+1, … (shifted by the sample it applied; held at the plan's last input past its
+  // end), u_b(m), and takes away the linear model's response to those moves:
+  //   y*(k+m) = y_b(k+m) − Σ_{j ≤ m} S_{m−j+1} Δu_b(j),   Δu_b(j) = u_b(j) − u_b(j−1), u_b(−1) = u(k−1),
+  // so that the QP's prediction y* + AΔu is the nonlinear run at Δu = Δu_b and its
+  // linearization (same A) about it — the first Gauss–Newton step of set_iterations, started
+  // from the last plan instead of from held inputs. Where held inputs carry the plant far from
+  // where the plan goes (the swing foot landing early in the horizon), the prediction then
+  // follows the plan. Used when the caller says the outputs are those of the previous sample
+  // (set_outputs_unchanged), u(k−1) is the u(k) that sample returned, it solved its QP, and the
+  // step responses are linearized; else the held inputs, as the paper. Exact for a linear
+  // plant: y* is then the held-input free response.
+  void set_free_response_along_last_plan(bool on) { along_plan_ = on; }
 
   // Where the model is linearized (LinearizationPoint); `phase_start` says that this sample
   // begins a phase (kPhaseStart then linearizes here and keeps the model and the point). When
@@ -227,6 +242,11 @@ class SuccessiveQdmc {
   Eigen::VectorXd kept_u_;        // nu, u(k−1) there
   double kept_growth_per_s_ = std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd A_tmp_, B_tmp_, C_all_;  // nx × nx, nx × nu, ny × (nx·P_max): C(x*_i)
+  bool along_plan_ = false;
+  int plan_cols_ = 0;         // samples in plan_u_; 0: no plan to start from
+  Eigen::MatrixXd plan_u_;    // nu × P_max: the last plan's inputs u(k+m), m = 0..plan_cols_−1
+  Eigen::MatrixXd u_base_;    // nu × P_max: this sample's base inputs u_b(m)
+  Eigen::VectorXd du_base_;   // nu
 };
 
 }  // namespace biped::control

@@ -125,6 +125,7 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   I.qdmc.set_min_horizon(p.min_horizon);
   I.qdmc.set_step_response_method(p.step_response, I.spec.step_response_delta_Nm);
   I.qdmc.set_linearization_point(p.linearization, p.phase_start);
+  I.qdmc.set_free_response_along_last_plan(p.free_response_along_plan);
   const control::SampleResult sr = I.qdmc.step(state, u, I.obj, I.spec.sample_time_s, p.horizon);
   timing.linearize_s += sr.times.linearize_s;
   timing.step_response_s += sr.times.step_response_s;

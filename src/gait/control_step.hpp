@@ -46,6 +46,7 @@ struct SampleProblem {
   control::StepResponseMethod step_response = control::StepResponseMethod::kLinearized;  // this sample's S_i
   control::LinearizationPoint linearization = control::LinearizationPoint::kEverySample;  // this phase's
   bool phase_start = false;  // this sample is its phase's first
+  bool free_response_along_plan = false;  // see SuccessiveQdmc::set_free_response_along_last_plan
   std::vector<ResolvedOutput> outputs;
   std::vector<SampleObjective> objectives;  // one per output
 };

@@ -196,6 +196,12 @@ struct ControllerSpec {
   // Output Jacobians along the free response (SuccessiveQdmc::
   // set_output_jacobian_along_free_response; not in the paper): S_i = C(x*_i) W_i.
   bool output_jacobian_along_free_response = false;
+  // The free response from the last sample's plan (SuccessiveQdmc::
+  // set_free_response_along_last_plan; not in the paper, session 15): the nonlinear run along
+  // the inputs the previous sample planned, less the linear model's response to them; in the
+  // swing phase, and in double support.
+  bool free_response_along_last_plan = false;
+  bool push_off_free_response_along_last_plan = false;
   // A QP made infeasible by the output limits is solved again without them (its sample record
   // keeps qp_status infeasible with sample_status ok) instead of holding the inputs.
   bool drop_limits_when_infeasible = false;

@@ -407,6 +407,8 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     }
     prob.step_response = phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response;
     prob.linearization = phase == Phase::kSwing ? ctrl.linearization : ctrl.push_off_linearization;
+    prob.free_response_along_plan =
+        phase == Phase::kSwing ? ctrl.free_response_along_last_plan : ctrl.push_off_free_response_along_last_plan;
     prob.phase_start = samples_in_phase == 0;
     SampleRecord rec;
     rec.t_s = st.s.t_s;

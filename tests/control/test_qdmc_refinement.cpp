@@ -233,6 +233,106 @@ TEST(QdmcRefinement, FreeResponseReuseIsExactForALinearPlant) {
   EXPECT_FALSE(reuse.step(*x2, u2, o, dt, P0 - 11).free_response_reused);
 }
 
+TEST(QdmcRefinement, FreeResponseAlongTheLastPlanIsTheHeldOneForALinearPlant) {
+  // For an exactly discretized linear plant the run along the last plan less its linear
+  // response is the held-input free response: every sample after the first starts from the
+  // plan, and free responses and moves agree with the paper's held inputs to rounding. When
+  // the outputs change or the inputs are not the returned move, it holds the inputs again.
+  QdmcSettings set;
+  set.min_horizon = 2;
+  const int P0 = 14;
+  const VectorXd x0 = masses_x0();
+  VectorXd u1 = masses_u0(), u2 = u1;
+  LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
+  SuccessiveQdmc held(p1, P0, set), plan(p2, P0, set);
+  plan.set_free_response_along_last_plan(true);
+  auto x1 = p1.make_state(x0), x2 = p2.make_state(x0);
+  const double dt = 0.05;
+  for (int k = 0; k < 13; ++k) {
+    const int P = P0 - k;  // down to 1: past P_min the plan's end point is held 2 ahead
+    QdmcObjectives o = masses_objectives(P);
+    plan.set_outputs_unchanged(true);
+    const auto r1 = held.step(*x1, u1, o, dt, P);
+    const auto r2 = plan.step(*x2, u2, o, dt, P);
+    ASSERT_EQ(r1.status, SampleStatus::Ok) << k;
+    ASSERT_EQ(r2.status, SampleStatus::Ok) << k;
+    EXPECT_FALSE(r1.free_response_along_plan);
+    EXPECT_EQ(r2.free_response_along_plan, k > 0) << k;
+    const MatrixXd f1 = held.free_response(), f2 = plan.free_response();
+    ASSERT_EQ(f1.cols(), f2.cols());
+    EXPECT_LT((f1 - f2).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + f1.cwiseAbs().maxCoeff())) << k;
+    EXPECT_LT((held.u_next() - plan.u_next()).norm(), 1e-8) << k;
+    u1 = held.u_next();
+    u2 = plan.u_next();
+    ASSERT_TRUE(p1.advance(*x1, u1, dt));
+    ASSERT_TRUE(p2.advance(*x2, u2, dt));
+  }
+  QdmcObjectives o = masses_objectives(1);
+  plan.set_outputs_unchanged(false);
+  EXPECT_FALSE(plan.step(*x2, u2, o, dt, 1).free_response_along_plan);
+  plan.set_outputs_unchanged(true);
+  u2 = plan.u_next();
+  u2[0] += 1e-3;
+  EXPECT_FALSE(plan.step(*x2, u2, o, dt, 1).free_response_along_plan);
+}
+
+TEST(QdmcRefinement, FreeResponseAlongTheLastPlanFollowsThePlanOnANonlinearPlant) {
+  // On the double pendulum the held-input free response and the one along the last plan
+  // differ, and the latter's prediction at the plan's own moves is the nonlinear run along
+  // them: y* + A Δu_b equals the run, which the held-input y* + A Δu_b does not.
+  DoublePendulumPlant p1, p2;
+  QdmcSettings set;
+  set.min_horizon = 2;
+  const int P0 = 20;
+  const double dt = 0.02;
+  SuccessiveQdmc held(p1, P0, set), plan(p2, P0, set);
+  plan.set_free_response_along_last_plan(true);
+  DoublePendulumPlant::PState x = swinging_pendulum();
+  VectorXd u = VectorXd::Zero(2);
+  QdmcObjectives o = tip_objectives(P0);
+  plan.set_outputs_unchanged(true);
+  ASSERT_EQ(plan.step(x, u, o, dt, P0).status, SampleStatus::Ok);
+  const VectorXd du = plan.solver().moves();  // one move per sample, input-major
+  const int nb = static_cast<int>(du.size()) / 2;
+  ASSERT_EQ(nb, P0);
+  u = plan.u_next();
+  ASSERT_TRUE(p2.advance(x, u, dt));
+  // the next sample's base: the rest of that plan, its inputs u_b(m) = u + Σ_{1 ≤ b ≤ m+1} Δu_b
+  MatrixXd ub(2, P0 - 1);
+  VectorXd acc = u;
+  for (int m = 0; m < P0 - 1; ++m) {
+    acc(0) += du(0 * nb + m + 1);
+    acc(1) += du(1 * nb + m + 1);
+    ub.col(m) = acc;
+  }
+  QdmcObjectives o2 = tip_objectives(P0 - 1);
+  const auto r = plan.step(x, u, o2, dt, P0 - 1);
+  ASSERT_EQ(r.status, SampleStatus::Ok);
+  ASSERT_TRUE(r.free_response_along_plan);
+  const MatrixXd y_plan = plan.free_response();
+  const MatrixXd S = plan.step_response();
+  // the nonlinear run along the base inputs, independently on a copy of the state
+  DoublePendulumPlant::PState xr = x;
+  MatrixXd run(2, P0 - 1);
+  VectorXd y(2);
+  for (int m = 0; m < P0 - 1; ++m) {
+    ASSERT_TRUE(p1.advance(xr, ub.col(m), dt));
+    p1.outputs(xr, y);
+    run.col(m) = y;
+  }
+  // y* + Σ_{j ≤ m} S_{m−j+1} Δu_b(j) against the run
+  MatrixXd pred = y_plan;
+  for (int j = 0; j < P0 - 1; ++j) {
+    const VectorXd d = ub.col(j) - (j == 0 ? u : VectorXd(ub.col(j - 1)));
+    for (int m = j; m < P0 - 1; ++m) pred.col(m) += S.middleCols((m - j) * 2, 2) * d;
+  }
+  EXPECT_LT((pred - run).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + run.cwiseAbs().maxCoeff()));
+  // the paper's held-input free response from the same state is another one
+  held.set_outputs_unchanged(true);
+  ASSERT_EQ(held.step(x, u, o2, dt, P0 - 1).status, SampleStatus::Ok);
+  EXPECT_GT((held.free_response() - y_plan).cwiseAbs().maxCoeff(), 1e-4);
+}
+
 TEST(QdmcRefinement, FreeResponseReuseCorrectsByTheOutputError) {
   // a state disturbed between samples (not what the last prediction saw): the reused free
   // response is the shifted prediction plus the present output error, so its first sample's
