@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The fast tests under AddressSanitizer + UndefinedBehaviorSanitizer: configures and builds the
 # `asan` preset (GCC; RelWithDebInfo with -O1 -g1 and assertions on, build-asan/) and runs the
-# `asan` test preset, every CTest test but the four kinds below. Any sanitizer report fails
+# `asan` test preset, every CTest test but those below. Any sanitizer report fails
 # its test: UB aborts (-fno-sanitize-recover), ASan aborts, LeakSanitizer fails the test at
 # exit. From scratch on 2 cores: 4 min 20 s, the 215 tests 13 s of it (-O2 -g: 9 min).
 #
@@ -18,6 +18,9 @@
 #                     the perturbed start it asks for is WalkStart.ConfigPerturbsTheRecordedStart)
 #   ScriptWalkRobustness  walk_robustness.py's Python around `biped simulate --set` starts
 #                     (49 s under ASan; the CLI's runs with --set are SimulateCli.*)
+#   ScriptReproduce   scripts/reproduce.py's quick runs of the basic gait and three experiments
+#                     (146 s under ASan in session 15's CI, the longest of the set; its
+#                     walks' code is SimulateCli.* and WalkStart.*'s)
 #   BenchCli.AgainstABaseline  six timed walks against baselines (68 s under ASan, where the
 #                     timing means nothing; the bench command's report is BenchCli.JsonReport*
 #                     and BenchCli.TableNames*)
