@@ -238,12 +238,8 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   if (iterations_ > 1) y_used_.leftCols(Pe) = y_free_.leftCols(Pe);
   for (int it = 1; it < iterations_ && res.qdmc.status == QpStatus::Solved; ++it) {
     // the nonlinear run of the planned inputs u(k+m) = u(k−1) + Σ_{b: j_b ≤ m} Δu_b
-    const auto mv = solver_.moves();
-    const int nb = static_cast<int>(mv.size()) / nu;
     auto planned = [&](int m) {
-      u_plan_ = u_prev;
-      for (int b = 0; b < nb && solver_.block_start(b) <= m; ++b)
-        for (int s = 0; s < nu; ++s) u_plan_[s] += mv[s * nb + b];
+      planned_input(u_prev, m, u_plan_);
       return Eigen::Ref<const Eigen::VectorXd>(u_plan_);
     };
     if (run_open_loop(state, Pe, dt_s, y_plan_, planned) < Pe) break;  // keep the last solved plan
@@ -259,14 +255,8 @@ SampleResult SuccessiveQdmc::step(const ControlledPlant::State& state,
   res.times.qp_s = res.qdmc.qp_s;
   P_eff_ = Pe;
   if (along_plan_ && res.qdmc.status == QpStatus::Solved) {
-    // this plan's inputs u(k+m) = u(k−1) + Σ_{b: j_b ≤ m} Δu_b, for the next sample to start from
-    const auto mv = solver_.moves();
-    const int nb = static_cast<int>(mv.size()) / nu;
-    for (int m = 0; m < Pe; ++m) {
-      plan_u_.col(m) = u_prev;
-      for (int b = 0; b < nb && solver_.block_start(b) <= m; ++b)
-        for (int s = 0; s < nu; ++s) plan_u_(s, m) += mv[s * nb + b];
-    }
+    // this plan's inputs, for the next sample to start from
+    for (int m = 0; m < Pe; ++m) planned_input(u_prev, m, plan_u_.col(m));
     plan_cols_ = Pe;
   }
   if (refresh_ > 1 && linearized && res.qdmc.status == QpStatus::Solved) {

@@ -189,6 +189,14 @@ class SuccessiveQdmc {
   bool set_min_horizon(int p) { return solver_.set_min_horizon(p); }
 
  private:
+  // The last solve's planned input at sample m from now: u(k+m) = u(k−1) + Σ_{b: j_b ≤ m} Δu_b.
+  void planned_input(const Eigen::Ref<const Eigen::VectorXd>& u_prev, int m, Eigen::Ref<Eigen::VectorXd> out) const {
+    const auto mv = solver_.moves();
+    const int nu = static_cast<int>(u_prev.size()), nb = static_cast<int>(mv.size()) / nu;
+    out = u_prev;
+    for (int b = 0; b < nb && solver_.block_start(b) <= m; ++b)
+      for (int s = 0; s < nu; ++s) out[s] += mv[s * nb + b];
+  }
   // Advances the nonlinear plant from `state` (on the scratch copy) for P samples with the
   // inputs input_at(m), m = 0..P−1, writing the outputs after each sample into Y's columns
   // and then calling after_sample(m) (the scratch state is that sample's).

@@ -388,23 +388,18 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     }
     build_problem(prob);
     prob.stance = stance_flags();
-    prob.linearize_as_air = {};
-    prob.predict_in_air = {};
-    prob.predict_until_touch_down = {};
-    if (phase == Phase::kSwing && ctrl.swing_prediction_ends_at_touch_down) {
-      prob.predict_until_touch_down[model::heel_of(swing)] = true;
-      prob.predict_until_touch_down[model::ball_of(swing)] = true;
-    }
-    if (phase == Phase::kSwing && ctrl.swing_foot_predicted_in_air) {
-      prob.predict_in_air[model::heel_of(swing)] = true;
-      prob.predict_in_air[model::ball_of(swing)] = true;
-    }
-    prob.move_suppression = move_suppression_of(ctrl, phase != Phase::kSwing, stance);
-    if (phase != Phase::kSwing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
-    if (phase == Phase::kSwing && ctrl.swing_ends_at_rest) {
-      prob.linearize_as_air[model::heel_of(swing)] = true;
-      prob.linearize_as_air[model::ball_of(swing)] = true;
-    }
+    // the contact masks: the swing foot's heel and ball where the option is on in this phase
+    const bool in_swing = phase == Phase::kSwing;
+    const auto swing_foot_if = [&](bool on) {
+      std::array<bool, model::kNumContacts> mask{};
+      if (on) mask[model::heel_of(swing)] = mask[model::ball_of(swing)] = true;
+      return mask;
+    };
+    prob.predict_in_air = swing_foot_if(in_swing && ctrl.swing_foot_predicted_in_air);
+    prob.predict_until_touch_down = swing_foot_if(in_swing && ctrl.swing_prediction_ends_at_touch_down);
+    prob.linearize_as_air = swing_foot_if(in_swing && ctrl.swing_ends_at_rest);
+    if (!in_swing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
+    prob.move_suppression = move_suppression_of(ctrl, !in_swing, stance);
     prob.step_response = phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response;
     prob.linearization = phase == Phase::kSwing ? ctrl.linearization : ctrl.push_off_linearization;
     prob.free_response_along_plan =

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "control/successive_qdmc.hpp"
 #include "test_qdmc_plants.hpp"
@@ -15,6 +16,7 @@ using biped::control::LinearizationPoint;
 using biped::control::OutputKind;
 using biped::control::QdmcObjectives;
 using biped::control::QdmcSettings;
+using biped::control::SampleResult;
 using biped::control::SampleStatus;
 using biped::control::StepResponseMethod;
 using biped::control::SuccessiveQdmc;
@@ -186,51 +188,74 @@ TEST(QdmcRefinement, MinimumHorizonCanChangeBetweenSamples) {
 }
 
 
+// The paper's scheme (`paper`) and a variant of it (`variant`, set by the test) on two copies of
+// the coupled masses from the same start, in lockstep, for the variants that are exact for a
+// linear plant. step(k) runs sample k (horizon P0 − k) on both: both solve, their free responses
+// agree to 1e-9 and their moves to 1e-8; then it applies the moves.
+struct MassesInLockstep {
+  static constexpr int kP0 = 14;
+  static constexpr double kDt = 0.05;
+  static QdmcSettings settings() {
+    QdmcSettings set;
+    set.min_horizon = 2;
+    return set;
+  }
+  LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
+  SuccessiveQdmc paper{p1, kP0, settings()}, variant{p2, kP0, settings()};
+  std::unique_ptr<LinearPlant::LinState> x1 = p1.make_state(masses_x0()), x2 = p2.make_state(masses_x0());
+  VectorXd u1 = masses_u0(), u2 = masses_u0();
+
+  void step(int k, SampleResult& r1, SampleResult& r2) {
+    const int P = kP0 - k;
+    QdmcObjectives o = masses_objectives(P);
+    variant.set_outputs_unchanged(true);
+    r1 = paper.step(*x1, u1, o, kDt, P);
+    r2 = variant.step(*x2, u2, o, kDt, P);
+    ASSERT_EQ(r1.status, SampleStatus::Ok) << k;
+    ASSERT_EQ(r2.status, SampleStatus::Ok) << k;
+    const MatrixXd f1 = paper.free_response(), f2 = variant.free_response();
+    ASSERT_EQ(f1.cols(), f2.cols());
+    EXPECT_LT((f1 - f2).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + f1.cwiseAbs().maxCoeff())) << k;
+    EXPECT_LT((paper.u_next() - variant.u_next()).norm(), 1e-8) << k;
+    u1 = paper.u_next();
+    u2 = variant.u_next();
+    ASSERT_TRUE(p1.advance(*x1, u1, kDt));
+    ASSERT_TRUE(p2.advance(*x2, u2, kDt));
+  }
+  // The variant's next sample (horizon P) when the outputs changed (the caller says so), and
+  // then with inputs that are not the move it returned.
+  void fallbacks(int P, SampleResult& changed, SampleResult& moved) {
+    QdmcObjectives o = masses_objectives(P);
+    variant.set_outputs_unchanged(false);
+    changed = variant.step(*x2, u2, o, kDt, P);
+    variant.set_outputs_unchanged(true);
+    u2 = variant.u_next();
+    u2[0] += 1e-3;
+    moved = variant.step(*x2, u2, o, kDt, P);
+  }
+};
+
 TEST(QdmcRefinement, FreeResponseReuseIsExactForALinearPlant) {
   // For an exactly discretized linear plant the last prediction with its applied move, shifted
   // by a sample, is the next free response, and the output error it makes is 0: with refresh
   // 5 samples 1-4 of each five reuse it, and free responses and moves agree with integrating
   // at every sample; the fifth integrates (at most refresh - 1 reuses in a row).
-  QdmcSettings set;
-  set.min_horizon = 2;
-  const int P0 = 14;
-  const VectorXd x0 = masses_x0();
-  VectorXd u1 = masses_u0(), u2 = u1;
-  LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
-  SuccessiveQdmc every(p1, P0, set), reuse(p2, P0, set);
-  reuse.set_free_response_refresh(5);
-  auto x1 = p1.make_state(x0), x2 = p2.make_state(x0);
-  const double dt = 0.05;
+  MassesInLockstep m;
+  m.variant.set_free_response_refresh(5);
   int reused = 0;
   for (int k = 0; k < 11; ++k) {
-    const int P = P0 - k;
-    QdmcObjectives o = masses_objectives(P);
-    reuse.set_outputs_unchanged(true);
-    const auto r1 = every.step(*x1, u1, o, dt, P);
-    const auto r2 = reuse.step(*x2, u2, o, dt, P);
-    ASSERT_EQ(r1.status, SampleStatus::Ok) << k;
-    ASSERT_EQ(r2.status, SampleStatus::Ok) << k;
+    SampleResult r1, r2;
+    ASSERT_NO_FATAL_FAILURE(m.step(k, r1, r2));
     EXPECT_FALSE(r1.free_response_reused);
     EXPECT_EQ(r2.free_response_reused, k % 5 != 0) << k;
     reused += r2.free_response_reused;
-    const MatrixXd f1 = every.free_response(), f2 = reuse.free_response();
-    ASSERT_EQ(f1.cols(), f2.cols());
-    EXPECT_LT((f1 - f2).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + f1.cwiseAbs().maxCoeff())) << k;
-    EXPECT_LT((every.u_next() - reuse.u_next()).norm(), 1e-8) << k;
-    u1 = every.u_next();
-    u2 = reuse.u_next();
-    ASSERT_TRUE(p1.advance(*x1, u1, dt));
-    ASSERT_TRUE(p2.advance(*x2, u2, dt));
   }
   EXPECT_EQ(reused, 8);
   // outputs changed (the caller says so), or inputs that are not the returned move: integrate
-  QdmcObjectives o = masses_objectives(P0 - 11);
-  reuse.set_outputs_unchanged(false);
-  EXPECT_FALSE(reuse.step(*x2, u2, o, dt, P0 - 11).free_response_reused);
-  reuse.set_outputs_unchanged(true);
-  u2 = reuse.u_next();
-  u2[0] += 1e-3;
-  EXPECT_FALSE(reuse.step(*x2, u2, o, dt, P0 - 11).free_response_reused);
+  SampleResult changed, moved;
+  m.fallbacks(MassesInLockstep::kP0 - 11, changed, moved);
+  EXPECT_FALSE(changed.free_response_reused);
+  EXPECT_FALSE(moved.free_response_reused);
 }
 
 TEST(QdmcRefinement, FreeResponseAlongTheLastPlanIsTheHeldOneForALinearPlant) {
@@ -238,48 +263,26 @@ TEST(QdmcRefinement, FreeResponseAlongTheLastPlanIsTheHeldOneForALinearPlant) {
   // response is the held-input free response: every sample after the first starts from the
   // plan, and free responses and moves agree with the paper's held inputs to rounding. When
   // the outputs change or the inputs are not the returned move, it holds the inputs again.
-  QdmcSettings set;
-  set.min_horizon = 2;
-  const int P0 = 14;
-  const VectorXd x0 = masses_x0();
-  VectorXd u1 = masses_u0(), u2 = u1;
-  LinearPlant p1 = coupled_masses(), p2 = coupled_masses();
-  SuccessiveQdmc held(p1, P0, set), plan(p2, P0, set);
-  plan.set_free_response_along_last_plan(true);
-  auto x1 = p1.make_state(x0), x2 = p2.make_state(x0);
-  const double dt = 0.05;
-  for (int k = 0; k < 13; ++k) {
-    const int P = P0 - k;  // down to 1: past P_min the plan's end point is held 2 ahead
-    QdmcObjectives o = masses_objectives(P);
-    plan.set_outputs_unchanged(true);
-    const auto r1 = held.step(*x1, u1, o, dt, P);
-    const auto r2 = plan.step(*x2, u2, o, dt, P);
-    ASSERT_EQ(r1.status, SampleStatus::Ok) << k;
-    ASSERT_EQ(r2.status, SampleStatus::Ok) << k;
+  MassesInLockstep m;
+  m.variant.set_free_response_along_last_plan(true);
+  for (int k = 0; k < 13; ++k) {  // P down to 1: past P_min the plan's end point is held 2 ahead
+    SampleResult r1, r2;
+    ASSERT_NO_FATAL_FAILURE(m.step(k, r1, r2));
     EXPECT_FALSE(r1.free_response_along_plan);
     EXPECT_EQ(r2.free_response_along_plan, k > 0) << k;
-    const MatrixXd f1 = held.free_response(), f2 = plan.free_response();
-    ASSERT_EQ(f1.cols(), f2.cols());
-    EXPECT_LT((f1 - f2).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + f1.cwiseAbs().maxCoeff())) << k;
-    EXPECT_LT((held.u_next() - plan.u_next()).norm(), 1e-8) << k;
-    u1 = held.u_next();
-    u2 = plan.u_next();
-    ASSERT_TRUE(p1.advance(*x1, u1, dt));
-    ASSERT_TRUE(p2.advance(*x2, u2, dt));
   }
-  QdmcObjectives o = masses_objectives(1);
-  plan.set_outputs_unchanged(false);
-  EXPECT_FALSE(plan.step(*x2, u2, o, dt, 1).free_response_along_plan);
-  plan.set_outputs_unchanged(true);
-  u2 = plan.u_next();
-  u2[0] += 1e-3;
-  EXPECT_FALSE(plan.step(*x2, u2, o, dt, 1).free_response_along_plan);
+  SampleResult changed, moved;
+  m.fallbacks(1, changed, moved);
+  EXPECT_FALSE(changed.free_response_along_plan);
+  EXPECT_FALSE(moved.free_response_along_plan);
 }
 
 TEST(QdmcRefinement, FreeResponseAlongTheLastPlanFollowsThePlanOnANonlinearPlant) {
   // On the double pendulum the held-input free response and the one along the last plan
   // differ, and the latter's prediction at the plan's own moves is the nonlinear run along
-  // them: y* + A Δu_b equals the run, which the held-input y* + A Δu_b does not.
+  // them: y* + A Δu_b equals the run, which the held-input y* + A Δu_b does not. (This test,
+  // not the linear one, checks that the base is the plan shifted by one sample: on a linear
+  // plant any base inputs give the held-input free response.)
   DoublePendulumPlant p1, p2;
   QdmcSettings set;
   set.min_horizon = 2;
