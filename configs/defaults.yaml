@@ -280,6 +280,9 @@ controller:
   double_support_ends_at_toe_off: false  # true: double support ends when the back toe leaves the
                              # ground (Sect. 2.1), at the latest at twice its planned duration;
                              # false: also when its planned duration is over
+  samples_start_at_heel_contact: false  # true: the sample in which the swing ends is cut at the
+                             # heel contact and the double support's samples start there; false: a
+                             # fixed grid of sample times (the push-off starts at the next one)
   clearance:                 # swing-foot clearance limit (not in Table C2)
     height: 0.01             # m: heel and ball at least this high ...
     start_fraction: 0.15     # ... from this fraction of the planned swing ...

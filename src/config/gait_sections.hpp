@@ -249,6 +249,9 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.field("double_support_ends_at_toe_off", c.double_support_ends_at_toe_off,
           "double support ends when the back toe leaves the ground (the paper's Sect. 2.1), at the latest "
           "at twice its planned duration; false: also when its planned duration is over");
+  v.field("samples_start_at_heel_contact", c.samples_start_at_heel_contact,
+          "the sample in which the swing ends is cut at the heel contact and the double support's samples "
+          "start there (its planned duration counts from the heel contact); false: a fixed grid of sample times");
   v.field("replan_swing", c.replan_swing_every_sample,
           "re-run App. B at every swing sample from the current CoM state (the swing's end follows the body)");
   v.field("swing_without_reachable_contact", c.swing_without_reachable_contact,

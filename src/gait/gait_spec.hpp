@@ -241,6 +241,14 @@ struct ControllerSpec {
   // ground"): at the lift-off only; past its planned duration the push-off's end point is held
   // the minimum horizon ahead, and at twice the planned duration the clock ends it anyway.
   bool double_support_ends_at_toe_off = false;
+  // Not in the paper's text, which does not say where the controller's samples lie (session
+  // 16): true: the sample in which the swing ends at its heel contact is cut at that instant
+  // and the double support's first sample starts there, so that the push-off's control and its
+  // planned duration count from the heel contact itself. false: the controller keeps its fixed
+  // grid of sample times, and the swing's torques and objectives act until the grid's next
+  // sample, up to one sample time after the heel contact (the double support's start, and so
+  // the toe-off, then jump by a whole sample as the heel contact crosses a grid time).
+  bool samples_start_at_heel_contact = false;
   // Not in the paper: in the swing phase the prediction (free response y*) lets the swing
   // foot pass through the ground, as the linearization (swing foot in the air) does. With
   // the torques held the free response lands the foot within the horizon from early in the

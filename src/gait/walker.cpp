@@ -194,7 +194,10 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     phase = Phase::kDoubleSupport;
     phase_start = st.s.t_s;
     samples_in_phase = 0;
-    planned_samples = samples_of(gait.double_support_time_s);
+    // from the heel contact itself: whole samples, the last one cut at the planned duration
+    planned_samples = ctrl.samples_start_at_heel_contact
+                          ? std::max(1, static_cast<int>(std::ceil(gait.double_support_time_s / dt - 1e-9)))
+                          : samples_of(gait.double_support_time_s);
     const LegDescriptors& d = gait.leg[swing];  // the back leg pushes off
     if (d.push_off_speed_m_per_s) {
       speed_ref = *d.push_off_speed_m_per_s;
@@ -420,7 +423,9 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
 
     // 2. the plant over one sample, recording at the record rate, stopping at every event
     const auto t_plant = clock::now();
-    const double t_end = st.s.t_s + dt;
+    const double t_end = (ctrl.samples_start_at_heel_contact && phase == Phase::kDoubleSupport)
+                             ? std::min(st.s.t_s + dt, phase_start + gait.double_support_time_s)
+                             : st.s.t_s + dt;
     bool failed = false;
     bool heel_contact = false, stuck = false;
     double t_event_hc = 0.0;
@@ -464,13 +469,15 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
           for (int i = 0; i < model::kNx; ++i) res.steps.back().x_at_contact[i] = st.s.x[i];
         }
       }
+      if (heel_contact && ctrl.samples_start_at_heel_contact) break;  // the sample ends here
       if (!r.stopped_at_event || std::fabs(st.s.t_s - next_rec) < 1e-12) res.trajectory.record(m, st.s, in);
     }
     res.timing.plant_s += std::chrono::duration<double>(clock::now() - t_plant).count();
     if (failed) break;
     ++samples_in_phase;
 
-    // 3. phase transitions (at the sample boundary; event times are exact)
+    // 3. phase transitions (at the sample boundary, which is the heel contact itself with
+    //    samples_start_at_heel_contact; event times are exact)
     const auto t_book = clock::now();
     if (heel_contact) {
       StepRecord& step = res.steps.back();

@@ -6,6 +6,7 @@
 // "Walking": 96 of 169 starts walk all 10 cycles), which these tests do not hide: they
 // walk the config's start.
 #include <gtest/gtest.h>
+#include <cmath>
 #include <functional>
 
 #include "../common/sample_at.hpp"
@@ -154,6 +155,39 @@ TEST(GaitWalk, DoubleSupportEndsAtTheBackToesLiftOff) {
   for (const gait::StepRecord& s : off.steps)
     if (s.complete && back_on_ground_at_end(off, s)) ++on_ground;
   EXPECT_GE(on_ground, 1);
+}
+
+// controller.samples_start_at_heel_contact (session 16): the double support's first sample is
+// the heel contact itself and the toe-off comes exactly the planned 0.17 s later; on the fixed
+// grid (the default) the first sample is the grid's next time, up to a sample later, and the
+// double support lasts its 11 whole samples from there.
+TEST(GaitWalk, SamplesStartAtTheHeelContactWhenAsked) {
+  const double dt = 0.015, ds = 0.17;
+  auto first_sample_after = [](const gait::WalkResult& r, double t) {
+    for (const gait::SampleRecord& s : r.samples)
+      if (s.t_s >= t - 1e-12) return s;
+    return gait::SampleRecord{};
+  };
+  const gait::WalkResult on =
+      basic_walk([](config::RunConfig& c) { c.controller.qdmc.samples_start_at_heel_contact = true; }, 1.5);
+  const gait::WalkResult off = first_steps(1.5);
+  ASSERT_GE(on.steps.size(), 2u) << on.status << ": " << on.message;
+  ASSERT_GE(off.steps.size(), 2u) << off.status << ": " << off.message;
+  for (const gait::WalkResult* r : {&on, &off}) {
+    const gait::StepRecord& s = r->steps[0];
+    ASSERT_TRUE(s.complete);
+    const gait::SampleRecord first = first_sample_after(*r, s.t_heel_contact_s);
+    EXPECT_EQ(first.phase, gait::Phase::kDoubleSupport);
+    if (r == &on) {
+      EXPECT_EQ(first.t_s, s.t_heel_contact_s);
+      EXPECT_NEAR(s.t_next_toe_off_s - s.t_heel_contact_s, ds, 1e-12);
+    } else {
+      EXPECT_GT(first.t_s, s.t_heel_contact_s);
+      EXPECT_LE(first.t_s, s.t_heel_contact_s + dt + 1e-12);
+      EXPECT_NEAR(std::remainder(first.t_s, dt), 0.0, 1e-9);  // on the grid
+      EXPECT_NEAR(s.t_next_toe_off_s - first.t_s, 11 * dt, 1e-9);
+    }
+  }
 }
 
 // A run always ends with a status (walked, fell, failed) and, unless it walked, a message;
