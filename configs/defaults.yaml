@@ -273,6 +273,7 @@ controller:
                              # there (the end points are for the heel contact; false: it goes on
                              # past the landing, the floor turning the foot flat)
   replan_swing: false        # re-run App. B at every swing sample (the swing's end follows the body)
+  swing_time_offset: 0       # s, in [-0.5, 0.5]: a diagnostic, added to App. B's step time wherever it sets the swing's horizon
   swing_without_reachable_contact: false   # not in the paper: swing on the previous plan when App. B cannot reach the heel contact (false: fell)
   swing_ends_at_rest: true   # the swing ends when a swing-foot point comes to rest in front of the
                              # stance foot (Sect. 2.1: "reaches zero velocity"); false: at its first

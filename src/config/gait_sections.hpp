@@ -252,6 +252,9 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.field("samples_start_at_heel_contact", c.samples_start_at_heel_contact,
           "the sample in which the swing ends is cut at the heel contact and the double support's samples "
           "start there (its planned duration counts from the heel contact); false: a fixed grid of sample times");
+  v.field("swing_time_offset", c.swing_time_offset_s, Unit::kS, Range::between(-0.5, 0.5),
+          "a diagnostic, not in the paper: s added to App. B's step time wherever it sets the swing's horizon "
+          "(at the toe-off and at every re-plan); the femur's reference is unchanged");
   v.field("replan_swing", c.replan_swing_every_sample,
           "re-run App. B at every swing sample from the current CoM state (the swing's end follows the body)");
   v.field("swing_without_reachable_contact", c.swing_without_reachable_contact,

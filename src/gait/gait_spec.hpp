@@ -159,6 +159,11 @@ struct ControllerSpec {
   // needed to reach the heel-contact angle, so the end point follows the body's actual
   // progress instead of a clock set at toe-off. The femur reference (from S) is unchanged.
   bool replan_swing_every_sample = false;
+  // A diagnostic, not in the paper (session 16): s added to App. B's step time wherever it sets
+  // the swing's horizon (the plan at the toe-off and every re-plan); the femur's reference is
+  // unchanged. App. B's passive pendulum runs ahead of the braked body, so its horizon ends
+  // before the foot lands; this asks whether end points at the landing would walk better.
+  double swing_time_offset_s = 0.0;
   // What a swing does when App. B has no answer at its start (the paper does not say): the
   // heel-contact posture for S exists, but the pendulum from the actual CoM state does not
   // reach it within App. B's range of T (too slow: it stops and falls back before the top, or

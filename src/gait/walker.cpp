@@ -180,7 +180,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
                     " s: " + r.message;
       return false;
     }
-    planned_samples = samples_of(r.step_time_s);
+    planned_samples = samples_of(r.step_time_s + ctrl.swing_time_offset_s);
     swing_thigh_ref_deg = r.swing_thigh_rad;
     step.planned_step_time_s = r.step_time_s;
     step.planned_step_length_m = r.step_length_m;
@@ -387,7 +387,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       const SwingStart ss = swing_start_from_state(m, st.s.x.head<kNq>(), st.s.x.tail<kNq>(), stance);
       const Reconstruction r = reconstruct_step_time(m, ss, contact_posture(), *gait.leg[swing].step_length_m,
                                                      ss.com_vx_m_per_s, kQuietReplan);
-      if (r.ok) planned_samples = samples_in_phase + samples_of(r.step_time_s);
+      if (r.ok) planned_samples = samples_in_phase + samples_of(r.step_time_s + ctrl.swing_time_offset_s);
     }
     build_problem(prob);
     prob.stance = stance_flags();

@@ -190,6 +190,27 @@ TEST(GaitWalk, SamplesStartAtTheHeelContactWhenAsked) {
   }
 }
 
+// controller.swing_time_offset (a diagnostic, session 16): the swing's horizon is App. B's step
+// time plus the offset, at the toe-off and at the re-plans; from the same start the first
+// swing's plan is the same, and its first horizon longer by the offset's two samples.
+TEST(GaitWalk, SwingTimeOffsetLengthensTheSwingsHorizon) {
+  const double dt = 0.015, offset = 0.03;
+  const gait::WalkResult on =
+      basic_walk([&](config::RunConfig& c) { c.controller.qdmc.swing_time_offset_s = offset; }, 0.1);
+  const gait::WalkResult off = first_steps(0.1);
+  ASSERT_FALSE(on.samples.empty());
+  ASSERT_FALSE(off.samples.empty());
+  ASSERT_EQ(on.steps.size(), 1u);
+  ASSERT_EQ(off.steps.size(), 1u);
+  const double T = off.steps[0].planned_step_time_s;
+  EXPECT_EQ(on.steps[0].planned_step_time_s, T);  // the step time is App. B's, unchanged
+  EXPECT_EQ(off.samples[0].horizon, std::lround(T / dt));
+  EXPECT_EQ(on.samples[0].horizon, std::lround((T + offset) / dt));
+  EXPECT_EQ(on.samples[0].horizon, off.samples[0].horizon + 2);
+  for (std::size_t k = 1; k < std::min(on.samples.size(), off.samples.size()); ++k)
+    EXPECT_GT(on.samples[k].horizon, off.samples[k].horizon) << "sample " << k;  // the re-plans too
+}
+
 // A run always ends with a status (walked, fell, failed) and, unless it walked, a message;
 // the trajectory and the controller's samples are recorded up to the end.
 TEST(GaitWalk, EveryRunEndsWithAStatus) {
