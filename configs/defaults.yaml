@@ -227,6 +227,16 @@ controller:
     push_off_front_hip: ~    # the front leg's λ in double support; ~: as push_off_hip ...
     push_off_front_knee: ~
     push_off_front_ankle: ~  # (at 0.2 the front ankle is a free lever that slaps the foot down)
+  torque_weight:             # not in the paper: ρ on the torques themselves, ρ² Σ u² over the
+    hip: 0                   # horizon (per N m and sample; 0: none, Eq. 19 as the paper's). In
+    knee: 0                  # the swing phase ...
+    ankle: 0
+    push_off_hip: 0          # ... in double support ...
+    push_off_knee: 0
+    push_off_ankle: 0
+    stance_hip: ~            # ... and the stance leg's own in the swing phase; ~: as above
+    stance_knee: ~
+    stance_ankle: ~
   min_horizon: 3             # samples: the end point is held this far ahead at the phase end
   push_off_min_horizon: 0    # samples, in double support (its end is a clock); 0: min_horizon
   torque_limit: 250          # N m: |u| bound on every active torque (Eq. 15); 10000 = none

@@ -169,6 +169,25 @@ void visit(V& v, gait::ControllerSpec& c) {
                       "λ of the front leg's ankle in double support; ~: push_off_ankle (the push-off's "
                       "cheap ankle is then the front ankle's too)");
   });
+  v.section_fn("torque_weight",
+               "not in the paper: ρ on the torques themselves, ρ² Σ u² over the horizon (per N m and sample; 0: none)",
+               [&](auto& v) {
+    v.field("hip", c.torque_weight[0], Unit::kNone, Range::non_negative(1e3), "ρ of the hips (swing phase)");
+    v.field("knee", c.torque_weight[1], Unit::kNone, Range::non_negative(1e3), "ρ of the knees (swing phase)");
+    v.field("ankle", c.torque_weight[2], Unit::kNone, Range::non_negative(1e3), "ρ of the ankles (swing phase)");
+    v.field("push_off_hip", c.push_off_torque_weight[0], Unit::kNone, Range::non_negative(1e3),
+            "ρ of the hips in double support");
+    v.field("push_off_knee", c.push_off_torque_weight[1], Unit::kNone, Range::non_negative(1e3),
+            "ρ of the knees in double support");
+    v.field("push_off_ankle", c.push_off_torque_weight[2], Unit::kNone, Range::non_negative(1e3),
+            "ρ of the ankles in double support");
+    v.optional_number("stance_hip", c.stance_torque_weight[0], Unit::kNone, Range::non_negative(1e3),
+                      "ρ of the stance leg's hip in the swing phase; ~: hip");
+    v.optional_number("stance_knee", c.stance_torque_weight[1], Unit::kNone, Range::non_negative(1e3),
+                      "ρ of the stance knee in the swing phase; ~: knee");
+    v.optional_number("stance_ankle", c.stance_torque_weight[2], Unit::kNone, Range::non_negative(1e3),
+                      "ρ of the stance ankle in the swing phase; ~: ankle");
+  });
   v.field("min_horizon", c.min_horizon, Range::between(1, 100), "minimum horizon (samples)");
   v.field("push_off_min_horizon", c.push_off_min_horizon, Range::between(0, 100),
           "minimum horizon in double support (samples; 0: min_horizon)");

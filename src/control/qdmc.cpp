@@ -37,6 +37,7 @@ QdmcObjectives::QdmcObjectives(int nu, int ny, int P_max)
       y_min(Eigen::MatrixXd::Constant(ny, P_max, -kInf)),
       y_max(Eigen::MatrixXd::Constant(ny, P_max, kInf)),
       move_suppression(Eigen::VectorXd::Ones(nu)),
+      input_weight(Eigen::VectorXd::Zero(nu)),
       u_min(Eigen::VectorXd::Constant(nu, -kInf)),
       u_max(Eigen::VectorXd::Constant(nu, kInf)),
       du_min(Eigen::VectorXd::Constant(nu, -kInf)),
@@ -144,7 +145,8 @@ bool QdmcSolver::validate(const QdmcObjectives& o, const Eigen::Ref<const Eigen:
     return false;
   }
   if (o.num_inputs() != nu_ || o.num_outputs() != ny_ || o.max_horizon() < Pe ||
-      o.move_suppression.size() != nu_ || o.u_max.size() != nu_ || o.du_min.size() != nu_ ||
+      o.move_suppression.size() != nu_ || o.input_weight.size() != nu_ || o.u_max.size() != nu_ ||
+      o.du_min.size() != nu_ ||
       o.du_max.size() != nu_ || o.y_min.rows() != ny_ || o.y_max.rows() != ny_ ||
       o.y_min.cols() < Pe || o.y_max.cols() < Pe || o.y_ref.rows() != ny_) {
     std::snprintf(msg, len,
@@ -174,6 +176,11 @@ bool QdmcSolver::validate(const QdmcObjectives& o, const Eigen::Ref<const Eigen:
     if (!(l >= 0.0) || !std::isfinite(l)) {
       std::snprintf(msg, len, "QdmcSolver::solve: move_suppression[%d] = %g; must be finite, ≥ 0",
                     s, l);
+      return false;
+    }
+    const double rho = o.input_weight(s);
+    if (!(rho >= 0.0) || !std::isfinite(rho)) {
+      std::snprintf(msg, len, "QdmcSolver::solve: input_weight[%d] = %g; must be finite, ≥ 0", s, rho);
       return false;
     }
     if (std::isnan(o.u_min(s)) || std::isnan(o.u_max(s)) || std::isnan(o.du_min(s)) ||
@@ -311,6 +318,22 @@ void QdmcSolver::build_objective_structured(const QdmcObjectives& o,
   }
 }
 
+// the inputs' own weight over the horizon (the file comment of qdmc.hpp): H += ρ² LᵀL,
+// g −= ρ² u(k−1) Lᵀ1, in the move variables (to_absolute, later, carries them over)
+void QdmcSolver::add_input_weight(const QdmcObjectives& o, const Eigen::Ref<const Eigen::VectorXd>& u_prev) {
+  const int nb = nb_, Pe = P_eff_;
+  const int* j = block_start_.data();
+  auto H = H_.topLeftCorner(n_, n_);
+  for (int s = 0; s < nu_; ++s) {
+    const double r2 = o.input_weight(s) * o.input_weight(s);
+    if (!(r2 > 0.0)) continue;
+    for (int b = 0; b < nb; ++b) {
+      g_(s * nb + b) -= r2 * u_prev(s) * (Pe - j[b]);
+      for (int b2 = 0; b2 < nb; ++b2) H(s * nb + b, s * nb + b2) += r2 * (Pe - std::max(j[b], j[b2]));
+    }
+  }
+}
+
 // ---- objective: dense reference ------------------------------------------------------------
 
 // ΓA and Γe (Eqs. 3b, 4, 8, 12) in rows r·P_eff + m − 1: every sample of a continuous output,
@@ -368,8 +391,9 @@ Eigen::MatrixXd QdmcSolver::dense_dynamic_matrix(const Eigen::Ref<const Eigen::M
 
 // ---- square-root factor (QdmcSettings::square_root_condition) ---------------------------------
 
-// [M | e] = [ΓA Γe; Λ 0] in the QP's variables (the dense path's rows of ΓA and Γe, then one
-// λ_s row per input and block; for AbsoluteInputs, Δu = D v − d₀: e gains M d₀ and M's columns are differenced as
+// [M | e] = [ΓA Γe; Λ 0; ρL −ρu(k−1)] in the QP's variables (the dense path's rows of ΓA and
+// Γe, then one λ_s row per input and block, then P_eff rows ρ_s L per input with an input
+// weight; for AbsoluteInputs, Δu = D v − d₀: e gains M d₀ and M's columns are differenced as
 // to_absolute differences H's), so that MᵀM and Mᵀe are the H and g that solve() formed
 // (Eqs. 11a, 13); then Householder reflections in place turn it into [R z; 0 ·] (R upper
 // triangular in M's top n rows, z = Qᵀe in its last column) and x0 = R⁻¹ z, the least-squares
@@ -378,16 +402,27 @@ void QdmcSolver::square_root_factor(const QdmcObjectives& o, const Eigen::Ref<co
                                     const Eigen::Ref<const Eigen::MatrixXd>& y_free,
                                     const Eigen::Ref<const Eigen::VectorXd>& u_prev, int P) {
   const int nu = nu_, nb = nb_, n = n_, Pe = P_eff_;
-  const int rows = ny_ * Pe + n;
+  int weighted_inputs = 0;
+  for (int s = 0; s < nu; ++s) weighted_inputs += o.input_weight(s) > 0.0 ? 1 : 0;
+  const int rows = ny_ * Pe + n + weighted_inputs * Pe;
   if (M_.rows() < rows || M_.cols() < n + 1)  // allocates (first use, or a larger problem)
     M_.resize(std::max<Eigen::Index>(rows, M_.rows()), std::max<Eigen::Index>(n + 1, M_.cols()));
   if (x0_.size() < n) x0_.resize(n_max_);
   auto M = M_.topLeftCorner(rows, n + 1);  // column n: e
   weighted_rows(o, S, y_free, P, M.topLeftCorner(ny_ * Pe, n), M.col(n).head(ny_ * Pe));
-  M.bottomRows(n).setZero();
+  M.bottomRows(rows - ny_ * Pe).setZero();
   int row = ny_ * Pe;
   for (int s = 0; s < nu; ++s)
     for (int b = 0; b < nb; ++b) M(row++, s * nb + b) = o.move_suppression(s);
+  const int* j = block_start_.data();
+  for (int s = 0; s < nu; ++s) {  // ρ_s u_s(k+i): rows ρ L(i, ·), right-hand side −ρ u_s(k−1)
+    const double rho = o.input_weight(s);
+    if (!(rho > 0.0)) continue;
+    for (int i = 0; i < Pe; ++i, ++row) {
+      for (int b = 0; b < nb && j[b] <= i; ++b) M(row, s * nb + b) = rho;
+      M(row, n) = -rho * u_prev(s);
+    }
+  }
   if (settings_.variables == QdmcVariables::AbsoluteInputs) {
     for (int s = 0; s < nu; ++s) M.col(n) += u_prev(s) * M.col(s * nb);  // e + M d₀
     for (int s = 0; s < nu; ++s)
@@ -577,6 +612,7 @@ bool QdmcSolver::assemble(const QdmcObjectives& objectives,
   n_ = nu_ * nb_;
   if (settings_.structured_hessian) build_objective_structured(objectives, S, y_free, P);
   else build_objective_dense(objectives, S, y_free, P);
+  add_input_weight(objectives, u_prev);
   // 2. constraints (Eqs. 15–18), and the change of variables for absolute inputs
   build_constraints(objectives, S, y_free, u_prev);
   res.num_blocks = nb_;

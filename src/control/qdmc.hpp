@@ -6,6 +6,13 @@
 //     min ½ Δuᵀ H Δu − gᵀ Δu   s.t.  C Δu ≥ c,  Δu_min ≤ Δu ≤ Δu_max           (Eq. 20)
 //     H = AᵀΓᵀΓA + ΛᵀΛ,   g = AᵀΓᵀΓ e,   e = y_ref − y*                     (Eqs. 21, 4)
 //
+// and, not in the paper (QdmcObjectives::input_weight, 0 by default), a weight ρ_s on the
+// inputs themselves over the horizon, ½ Σ_s ρ_s² Σ_{i=0}^{P_eff−1} u_s(k+i)² with
+// u_s(k+i) = u_s(k−1) + Σ_{j_b ≤ i} Δu_{s,b}: H += ρ_s² LᵀL, g −= ρ_s² u_s(k−1) Lᵀ1, L the
+// P_eff × n_b matrix L(i, b) = [j_b ≤ i], so (LᵀL)(b, b') = P_eff − max(j_b, j_b') and
+// (Lᵀ1)(b) = P_eff − j_b.  Unconstrained the answer is then
+// Δu = (AᵀΓᵀΓA + ΛᵀΛ + ρ²LᵀL)⁻¹ (AᵀΓᵀΓe − ρ² Lᵀ1 u(k−1)), Eq. 14 with the extra terms.
+//
 // with the dynamic matrix A (Eqs. 3b, 8): output r at sample k+m responds to the move of
 // input s made at sample k+j by S_{m−j}[r, s] (m > j), so A is block lower-triangular
 // Toeplitz.  Variables are ordered input-major (Eq. 9): index s·n_b + b for input s, block b.
@@ -108,6 +115,7 @@ struct QdmcObjectives {
   Eigen::MatrixXd y_ref;                 // ny × P_max: reference y_ref (Eq. 4)
   Eigen::MatrixXd y_min, y_max;          // ny × P_max: output limits (Eq. 16)
   Eigen::VectorXd move_suppression;      // nu: λ_s ≥ 0 (Eq. 11b), in 1/(input unit); default 1
+  Eigen::VectorXd input_weight;          // nu: ρ_s ≥ 0 on u itself over the horizon (not in the paper); default 0
   Eigen::VectorXd u_min, u_max;          // nu: input limits over the horizon (Eq. 15)
   Eigen::VectorXd du_min, du_max;        // nu: limits on each move (Eq. 18)
 
@@ -209,6 +217,7 @@ class QdmcSolver {
                          const Eigen::Ref<const Eigen::MatrixXd>& y_free,
                          const Eigen::Ref<const Eigen::VectorXd>& u_prev);
   void to_absolute(const QdmcObjectives& o, const Eigen::Ref<const Eigen::VectorXd>& u_prev);
+  void add_input_weight(const QdmcObjectives& o, const Eigen::Ref<const Eigen::VectorXd>& u_prev);
   void weighted_rows(const QdmcObjectives& o, const Eigen::Ref<const Eigen::MatrixXd>& S,
                      const Eigen::Ref<const Eigen::MatrixXd>& y_free, int P, Eigen::Ref<Eigen::MatrixXd> A,
                      Eigen::Ref<Eigen::VectorXd> e) const;
@@ -244,7 +253,7 @@ class QdmcSolver {
   Eigen::MatrixXd Q_;      // nu × nu: prefix sum along one block diagonal
   Eigen::MatrixXd A_dense_;  // dense path only: (ny·P_max) × n_max, ΓA
   Eigen::VectorXd e_dense_;  // dense path only: ny·P_max, Γe
-  Eigen::MatrixXd M_;        // square-root path only: [ΓA; Λ | Γe; 0] (in the QP's variables), QR'd in place
+  Eigen::MatrixXd M_;        // square-root path only: [ΓA; Λ; ρL | Γe; 0; −ρu(k−1)] (in the QP's variables), QR'd in place
   Eigen::VectorXd x0_;       // square-root path only: R⁻¹ Qᵀe, the unconstrained minimizer
   std::vector<int> block_start_;  // nb_max + 1 (sentinel = P_eff)
   std::vector<Pair> pairs_;       // nb_max(nb_max+1)/2

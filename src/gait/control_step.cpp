@@ -111,7 +111,10 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
     }
   }
   const auto& act = I.plant.actuated_joints();
-  for (std::size_t i = 0; i < act.size(); ++i) I.obj.move_suppression[static_cast<int>(i)] = p.move_suppression[act[i]];
+  for (std::size_t i = 0; i < act.size(); ++i) {
+    I.obj.move_suppression[static_cast<int>(i)] = p.move_suppression[act[i]];
+    I.obj.input_weight[static_cast<int>(i)] = p.torque_weight[act[i]];
+  }
   I.qdmc.set_outputs_unchanged(I.last_padded == I.padded && I.last_stance == p.stance &&
                                I.last_as_air == p.linearize_as_air && I.last_in_air == p.predict_in_air);
   I.last_padded = I.padded;  // same size after the first sample: no allocation

@@ -42,6 +42,7 @@ struct SampleProblem {
   std::array<bool, model::kNumContacts> predict_in_air{};    // see BipedPlant::set_predict_in_air
   std::array<bool, model::kNumContacts> predict_until_touch_down{};  // see BipedPlant::set_predict_until_touch_down
   std::array<double, model::kNumJoints> move_suppression{};  // λ of each joint this sample (Eq. 11b)
+  std::array<double, model::kNumJoints> torque_weight{};     // ρ of each joint this sample (ControllerSpec)
   int min_horizon = 3;  // P_min of this sample (QdmcSettings::min_horizon)
   control::StepResponseMethod step_response = control::StepResponseMethod::kLinearized;  // this sample's S_i
   control::LinearizationPoint linearization = control::LinearizationPoint::kEverySample;  // this phase's

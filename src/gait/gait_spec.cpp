@@ -52,17 +52,35 @@ GaitSpec basic_gait() {
   return g;
 }
 
-std::array<double, model::kNumJoints> move_suppression_of(const ControllerSpec& c, bool double_support,
-                                                          int stance_or_front) {
+namespace {
+// per joint type in this phase, the stance (swing phase) or front (double support) leg's own
+// value where given
+using PerType = std::array<double, 3>;
+using OwnPerType = std::array<std::optional<double>, 3>;
+std::array<double, model::kNumJoints> per_joint(const PerType& swing, const PerType& push_off, const OwnPerType& stance,
+                                                const OwnPerType& front, bool double_support, int stance_or_front) {
   std::array<double, model::kNumJoints> l{};
   for (int j = 0; j < model::kNumJoints; ++j) {
     const int type = j % 3;
-    l[j] = double_support ? c.push_off_move_suppression[type] : c.move_suppression[type];
+    l[j] = double_support ? push_off[type] : swing[type];
     if (j / 3 != stance_or_front) continue;
-    const auto& own = double_support ? c.push_off_front_move_suppression[type] : c.stance_move_suppression[type];
+    const auto& own = double_support ? front[type] : stance[type];
     if (own) l[j] = *own;
   }
   return l;
+}
+}  // namespace
+
+std::array<double, model::kNumJoints> move_suppression_of(const ControllerSpec& c, bool double_support,
+                                                          int stance_or_front) {
+  return per_joint(c.move_suppression, c.push_off_move_suppression, c.stance_move_suppression,
+                   c.push_off_front_move_suppression, double_support, stance_or_front);
+}
+
+std::array<double, model::kNumJoints> torque_weight_of(const ControllerSpec& c, bool double_support,
+                                                       int stance_or_front) {
+  return per_joint(c.torque_weight, c.push_off_torque_weight, c.stance_torque_weight, OwnPerType{}, double_support,
+                   stance_or_front);
 }
 
 }  // namespace biped::gait

@@ -135,6 +135,16 @@ struct ControllerSpec {
   // heel strike) sees as pushing the shank forward, while it slaps the foot down onto its
   // ball (README "Walking").
   std::array<std::optional<double>, 3> push_off_front_move_suppression{};
+  // Not in the paper (session 16): a weight ρ on the torques themselves over the horizon,
+  // ρ² Σ_i u(k+i)² per joint (QdmcObjectives::input_weight, per N m and sample), 0 = none,
+  // the paper's Eq. 19. Eq. 11b penalizes only moves, so a torque that no objective needs any
+  // more is held at no cost (the stance ankle's plantarflexion after the stance knee reaches
+  // its stop, README "Walking"); with ρ > 0 such a torque decays. Per joint type in the
+  // swing phase and in double support, and the stance leg's own in the swing (none: the
+  // joint type's).
+  std::array<double, 3> torque_weight = {0.0, 0.0, 0.0};
+  std::array<double, 3> push_off_torque_weight = {0.0, 0.0, 0.0};
+  std::array<std::optional<double>, 3> stance_torque_weight{};
   int min_horizon = 3;
   // |u| ≤ limit (Eq. 15) and |Δu| ≤ limit per sample (Eq. 18); ≥ kNoLimit_Nm means none
   static constexpr double kNoLimit_Nm = 1e4;
@@ -281,6 +291,10 @@ GaitSpec basic_gait();
 // push_off_front_move_suppression where given.
 std::array<double, model::kNumJoints> move_suppression_of(const ControllerSpec& c, bool double_support,
                                                           int stance_or_front);
+// ρ of every joint in this phase, the same way: torque_weight in the swing phase (the stance
+// leg's replaced by stance_torque_weight where given), push_off_torque_weight in double support.
+std::array<double, model::kNumJoints> torque_weight_of(const ControllerSpec& c, bool double_support,
+                                                       int stance_or_front);
 
 // Table C2's objectives of each phase.
 PhaseSpec table_c2_swing();

@@ -403,6 +403,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     prob.linearize_as_air = swing_foot_if(in_swing && ctrl.swing_ends_at_rest);
     if (!in_swing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
     prob.move_suppression = move_suppression_of(ctrl, !in_swing, stance);
+    prob.torque_weight = torque_weight_of(ctrl, !in_swing, stance);
     prob.step_response = phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response;
     prob.linearization = phase == Phase::kSwing ? ctrl.linearization : ctrl.push_off_linearization;
     prob.free_response_along_plan =

@@ -316,6 +316,82 @@ TEST(QdmcConstraints, SquareRootFactorGivesTheSameAnswer) {
     }
 }
 
+// QdmcObjectives::input_weight (not in the paper): ρ_s² Σ_i u_s(k+i)² over the horizon, with
+// u_s(k+i) = u_s(k−1) + Σ_{j_b ≤ i} Δu_{s,b}. Written out here from that definition, with the
+// independent block starts: L(i, b) = [j_b ≤ i], so Eq. 14 becomes
+// Δu = (AᵀΓᵀΓA + ΛᵀΛ + ρ²LᵀL)⁻¹ (AᵀΓᵀΓe − ρ²Lᵀ1 u(k−1)), per input s. Every case, both
+// variable formulations, structured and dense, and the square-root factor; one input left
+// unweighted. And what the weight does: the first move takes the inputs towards zero.
+TEST(QdmcInputWeight, EqualsEq14WithTheInputsOwnWeight) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> U(0.2, 1.0);
+  for (const Case& c : cases()) {
+    const int Pe = std::max(c.P, c.P_min);
+    QdmcObjectives o(c.nu, c.ny, Pe);
+    MatrixXd S, y_free;
+    VectorXd u_prev;
+    fill_random_problem(rng, c, o, S, y_free, u_prev);
+    for (int s = 0; s < c.nu; ++s) o.input_weight(s) = (s == 1) ? 0.0 : U(rng);
+    const Dense d = build_dense(o, S, y_free, c.P, c.P_min, c.blocks);
+    const std::vector<int> j = block_starts(c.blocks, Pe);
+    const int nb = static_cast<int>(j.size());
+    MatrixXd H = d.H();
+    VectorXd g = d.g();
+    for (int s = 0; s < c.nu; ++s) {
+      MatrixXd L = MatrixXd::Zero(Pe, nb);
+      for (int i = 0; i < Pe; ++i)
+        for (int b = 0; b < nb; ++b) L(i, b) = j[b] <= i ? 1.0 : 0.0;
+      const double r2 = o.input_weight(s) * o.input_weight(s);
+      H.block(s * nb, s * nb, nb, nb) += r2 * L.transpose() * L;
+      g.segment(s * nb, nb) -= r2 * u_prev(s) * L.transpose() * VectorXd::Ones(Pe);
+    }
+    const VectorXd du = H.ldlt().solve(g);
+    for (QdmcVariables vars : {QdmcVariables::Moves, QdmcVariables::AbsoluteInputs})
+      for (int path = 0; path < 3; ++path) {  // structured, dense, square-root factor
+        QdmcSettings set;
+        set.min_horizon = c.P_min;
+        set.block_lengths = c.blocks;
+        set.variables = vars;
+        set.structured_hessian = path != 1;
+        if (path == 2) set.square_root_condition = 0.0;
+        QdmcSolver solver(c.nu, c.ny, Pe, set);
+        const QdmcResult res = solver.solve(o, S, y_free, u_prev, c.P);
+        ASSERT_EQ(res.status, QpStatus::Solved) << c.name << ": " << res.message;
+        EXPECT_EQ(res.square_root, path == 2);
+        EXPECT_LT(rel(solver.moves(), du), 1e-9) << c.name << " path " << path
+                                                 << (vars == QdmcVariables::Moves ? " moves" : " absolute");
+        if (vars == QdmcVariables::Moves && path == 0) {
+          EXPECT_LT(rel(solver.hessian(), H), 1e-12) << c.name;
+          EXPECT_LT(rel(solver.gradient(), g), 1e-12) << c.name;
+        }
+      }
+  }
+  // Nothing asked of the outputs: without the weight the inputs are held (Δu = 0); with it
+  // the plan takes every weighted input towards zero and leaves the unweighted one held.
+  const Case c = cases()[3];
+  QdmcObjectives o(c.nu, c.ny, c.P);
+  MatrixXd S, y_free;
+  VectorXd u_prev;
+  fill_random_problem(rng, c, o, S, y_free, u_prev);
+  for (auto& out : o.outputs) out.weight = 0.0;
+  QdmcSettings set;
+  set.min_horizon = c.P_min;
+  QdmcSolver solver(c.nu, c.ny, c.P, set);
+  ASSERT_EQ(solver.solve(o, S, y_free, u_prev, c.P).status, QpStatus::Solved);
+  EXPECT_LT(solver.moves().norm(), 1e-12);
+  o.input_weight.setConstant(0.5);
+  o.input_weight(1) = 0.0;
+  ASSERT_EQ(solver.solve(o, S, y_free, u_prev, c.P).status, QpStatus::Solved);
+  for (int s = 0; s < c.nu; ++s) {
+    if (s == 1) {
+      EXPECT_NEAR(solver.u_next()(s), u_prev(s), 1e-12);
+    } else {
+      EXPECT_LT(std::fabs(solver.u_next()(s)), std::fabs(u_prev(s))) << s;
+      EXPECT_GT(solver.u_next()(s) * u_prev(s), 0.0) << s;  // towards zero, not past it
+    }
+  }
+}
+
 TEST(QdmcConstraints, InfeasibleOutputLimitIsAStatus) {
   std::mt19937 rng(23);
   const Case c{"", 2, 2, 10, 2, {OutputKind::Continuous, OutputKind::Continuous}, {0, 0}, {}};

@@ -248,6 +248,52 @@ TEST(GaitWalk, StanceMoveSuppressionReplacesTheStanceLegsLambdaInTheSwingOnly) {
   for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(l[j], c.push_off_move_suppression[j % 3]) << j;
 }
 
+// The torques' own weight ρ (controller.torque_weight, session 16), mapped to joints as λ is:
+// per type, the stance leg's own in the swing phase, the push-off's in double support.
+TEST(GaitWalk, TorqueWeightMapsToJointsAsTheMoveSuppressionDoes) {
+  gait::ControllerSpec c;
+  auto w = gait::torque_weight_of(c, false, model::kLeft);
+  for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(w[j], 0.0) << j;  // the paper's Eq. 19
+  c.torque_weight = {0.1, 0.2, 0.3};
+  c.push_off_torque_weight = {0.4, 0.5, 0.6};
+  c.stance_torque_weight = {std::nullopt, std::nullopt, 0.9};
+  w = gait::torque_weight_of(c, false, model::kRight);
+  EXPECT_EQ(w[model::kHipR], 0.1);
+  EXPECT_EQ(w[model::kKneeR], 0.2);
+  EXPECT_EQ(w[model::kAnkleR], 0.9);  // the stance ankle's own
+  EXPECT_EQ(w[model::kAnkleL], 0.3);
+  w = gait::torque_weight_of(c, true, model::kRight);
+  for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(w[j], c.push_off_torque_weight[j % 3]) << j;
+}
+
+// And in a walk: with ρ 0.2 on the stance ankle the plantarflexion that the swing otherwise
+// holds (README "Walking": about −40 N m over a swing) decays; measured over the third swing,
+// from its toe-off to its heel contact (−48.4 N m on average without, −3.4 with).
+TEST(GaitWalk, TorqueWeightOnTheStanceAnkleLetsItsTorqueDecay) {
+  auto mean_stance_ankle = [](const gait::WalkResult& r) {
+    const gait::StepRecord& s = r.steps.at(2);
+    const int ankle = s.swing_side == model::kRight ? model::kAnkleL : model::kAnkleR;
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+      const double t = r.trajectory.time_s[i];
+      if (t < s.t_toe_off_s || t >= s.t_heel_contact_s) continue;
+      sum += r.trajectory.u_Nm[i][ankle];
+      ++n;
+    }
+    return n > 0 ? sum / n : NAN;
+  };
+  const gait::WalkResult off = first_steps(2.3);
+  const gait::WalkResult on = basic_walk([](config::RunConfig& c) { c.controller.qdmc.stance_torque_weight[2] = 0.2; }, 2.3);
+  ASSERT_GE(off.steps.size(), 3u);
+  ASSERT_GE(on.steps.size(), 3u);
+  ASSERT_GT(off.steps[2].t_heel_contact_s, 0.0);
+  ASSERT_GT(on.steps[2].t_heel_contact_s, 0.0);
+  const double a_off = mean_stance_ankle(off), a_on = mean_stance_ankle(on);
+  EXPECT_LT(a_off, -20.0);                        // plantarflexion held through the swing
+  EXPECT_LT(std::fabs(a_on), 0.5 * std::fabs(a_off)) << a_on << " against " << a_off;
+}
+
 }  // namespace
 }  // namespace biped
 
