@@ -70,17 +70,30 @@ struct Dense {
   VectorXd gamma;   // diagonal of Γ (Eq. 12)
   VectorXd lambda;  // diagonal of Λ (Eq. 11b)
   VectorXd e;       // y_ref − y* (Eq. 4)
+  // Not in the paper (QdmcObjectives::input_weight): ρ_s u_s(k+i) = ρ_s (u_s(k−1) + (L Δu_s)(i))
+  // for i = 0..P_eff−1, L(i, b) = [j_b ≤ i]; with ρ = 0 (the default) H and g are the paper's.
+  MatrixXd L;       // P_eff × n_b
+  VectorXd rho, u_prev;  // nu
   MatrixXd H() const {
-    return A.transpose() * gamma.asDiagonal() * gamma.asDiagonal() * A +
-           MatrixXd(lambda.cwiseAbs2().asDiagonal());
+    MatrixXd H = A.transpose() * gamma.asDiagonal() * gamma.asDiagonal() * A +
+                 MatrixXd(lambda.cwiseAbs2().asDiagonal());
+    const auto nb = L.cols();
+    for (int s = 0; s < rho.size(); ++s) H.block(s * nb, s * nb, nb, nb) += rho(s) * rho(s) * L.transpose() * L;
+    return H;
   }
-  VectorXd g() const { return A.transpose() * gamma.cwiseAbs2().asDiagonal() * e; }
-  VectorXd eq14() const { return H().ldlt().solve(g()); }  // Δu of Eq. 14
+  VectorXd g() const {
+    VectorXd g = A.transpose() * gamma.cwiseAbs2().asDiagonal() * e;
+    const auto nb = L.cols();
+    for (int s = 0; s < rho.size(); ++s)
+      g.segment(s * nb, nb) -= rho(s) * rho(s) * u_prev(s) * L.transpose() * VectorXd::Ones(L.rows());
+    return g;
+  }
+  VectorXd eq14() const { return H().ldlt().solve(g()); }  // Δu of Eq. 14 (with ρ: so extended)
 };
 
 // Eqs. 3b, 4, 8, 11b, 12 written out from their definitions; P_min as in the header.
-Dense build_dense(const QdmcObjectives& o, const MatrixXd& S, const MatrixXd& y_free, int P,
-                  int P_min, const std::vector<int>& lengths) {
+Dense build_dense(const QdmcObjectives& o, const MatrixXd& S, const MatrixXd& y_free, const VectorXd& u_prev,
+                  int P, int P_min, const std::vector<int>& lengths) {
   const int nu = o.num_inputs(), ny = o.num_outputs();
   const int Pe = std::max(P, P_min);
   const std::vector<int> j = block_starts(lengths, Pe);
@@ -104,6 +117,11 @@ Dense build_dense(const QdmcObjectives& o, const MatrixXd& S, const MatrixXd& y_
   }
   for (int s = 0; s < nu; ++s)
     for (int b = 0; b < nb; ++b) d.lambda(s * nb + b) = o.move_suppression(s);
+  d.L = MatrixXd::Zero(Pe, nb);
+  for (int i = 0; i < Pe; ++i)
+    for (int b = 0; b < nb; ++b) d.L(i, b) = j[b] <= i ? 1.0 : 0.0;
+  d.rho = o.input_weight;
+  d.u_prev = u_prev;
   return d;
 }
 
@@ -171,7 +189,7 @@ TEST(QdmcUnconstrained, EqualsEq14) {
         ASSERT_EQ(res.status, QpStatus::Solved) << c.name << ": " << res.message;
         EXPECT_EQ(res.effective_horizon, Pe);
         EXPECT_EQ(res.num_constraints, 0);
-        const Dense d = build_dense(o, S, y_free, c.P, c.P_min, c.blocks);
+        const Dense d = build_dense(o, S, y_free, u_prev, c.P, c.P_min, c.blocks);
         const VectorXd du = d.eq14();
         ASSERT_EQ(solver.moves().size(), du.size()) << c.name;
         EXPECT_LT(rel(solver.moves(), du), 1e-10)
@@ -202,7 +220,7 @@ TEST(QdmcHessian, StructuredEqualsDense) {
     MatrixXd S, y_free;
     VectorXd u_prev;
     fill_random_problem(rng, c, o, S, y_free, u_prev);
-    const Dense d = build_dense(o, S, y_free, c.P, c.P_min, c.blocks);
+    const Dense d = build_dense(o, S, y_free, u_prev, c.P, c.P_min, c.blocks);
     for (QdmcVariables vars : {QdmcVariables::Moves, QdmcVariables::AbsoluteInputs}) {
       QdmcSettings set;
       set.min_horizon = c.P_min;
@@ -332,20 +350,10 @@ TEST(QdmcInputWeight, EqualsEq14WithTheInputsOwnWeight) {
     VectorXd u_prev;
     fill_random_problem(rng, c, o, S, y_free, u_prev);
     for (int s = 0; s < c.nu; ++s) o.input_weight(s) = (s == 1) ? 0.0 : U(rng);
-    const Dense d = build_dense(o, S, y_free, c.P, c.P_min, c.blocks);
-    const std::vector<int> j = block_starts(c.blocks, Pe);
-    const int nb = static_cast<int>(j.size());
-    MatrixXd H = d.H();
-    VectorXd g = d.g();
-    for (int s = 0; s < c.nu; ++s) {
-      MatrixXd L = MatrixXd::Zero(Pe, nb);
-      for (int i = 0; i < Pe; ++i)
-        for (int b = 0; b < nb; ++b) L(i, b) = j[b] <= i ? 1.0 : 0.0;
-      const double r2 = o.input_weight(s) * o.input_weight(s);
-      H.block(s * nb, s * nb, nb, nb) += r2 * L.transpose() * L;
-      g.segment(s * nb, nb) -= r2 * u_prev(s) * L.transpose() * VectorXd::Ones(Pe);
-    }
-    const VectorXd du = H.ldlt().solve(g);
+    const Dense d = build_dense(o, S, y_free, u_prev, c.P, c.P_min, c.blocks);
+    const MatrixXd H = d.H();
+    const VectorXd g = d.g();
+    const VectorXd du = d.eq14();
     for (QdmcVariables vars : {QdmcVariables::Moves, QdmcVariables::AbsoluteInputs})
       for (int path = 0; path < 3; ++path) {  // structured, dense, square-root factor
         QdmcSettings set;
