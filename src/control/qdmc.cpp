@@ -146,8 +146,7 @@ bool QdmcSolver::validate(const QdmcObjectives& o, const Eigen::Ref<const Eigen:
   }
   if (o.num_inputs() != nu_ || o.num_outputs() != ny_ || o.max_horizon() < Pe ||
       o.move_suppression.size() != nu_ || o.input_weight.size() != nu_ || o.u_max.size() != nu_ ||
-      o.du_min.size() != nu_ ||
-      o.du_max.size() != nu_ || o.y_min.rows() != ny_ || o.y_max.rows() != ny_ ||
+      o.du_min.size() != nu_ || o.du_max.size() != nu_ || o.y_min.rows() != ny_ || o.y_max.rows() != ny_ ||
       o.y_min.cols() < Pe || o.y_max.cols() < Pe || o.y_ref.rows() != ny_) {
     std::snprintf(msg, len,
                   "QdmcSolver::solve: objectives sized nu = %d, ny = %d, P_max = %d; required "

@@ -9,6 +9,7 @@
 //   differentiated by central differences).
 // The prediction (free response y*) integrates a copy of the state with this object's own
 // CVODE plant, which handles touch-downs inside the horizon exactly as the real plant does.
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,8 +52,7 @@ class BipedPlant : public control::ControlledPlant {
   // heel contact, not for the posture after the floor has turned the foot flat).
   void set_predict_until_touch_down(const std::array<bool, model::kNumContacts>& mask) {
     until_touch_down_ = mask;
-    any_until_touch_down_ = false;
-    for (bool b : mask) any_until_touch_down_ = any_until_touch_down_ || b;
+    any_until_touch_down_ = std::find(mask.begin(), mask.end(), true) != mask.end();
   }
 
   void linearize(const State& s, const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::MatrixXd> A_c,

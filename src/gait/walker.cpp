@@ -102,6 +102,8 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
 
   const double dt = ctrl.sample_time_s;
   auto samples_of = [dt](double t_s) { return std::max(1, static_cast<int>(std::lround(t_s / dt))); };  // ≥ 1
+  // the swing's horizon from App. B's step time (at the toe-off and at every re-plan)
+  auto swing_samples_of = [&](double step_time_s) { return samples_of(step_time_s + ctrl.swing_time_offset_s); };
   const double dt_rec = 1.0 / settings.record_rate_hz;
   // The result's records, reserved for the longest walk (settings.max_duration_s), so that
   // the sample loop allocates nothing: one trajectory record per 1/record_rate s, one sample
@@ -180,7 +182,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
                     " s: " + r.message;
       return false;
     }
-    planned_samples = samples_of(r.step_time_s + ctrl.swing_time_offset_s);
+    planned_samples = swing_samples_of(r.step_time_s);
     swing_thigh_ref_deg = r.swing_thigh_rad;
     step.planned_step_time_s = r.step_time_s;
     step.planned_step_length_m = r.step_length_m;
@@ -387,7 +389,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       const SwingStart ss = swing_start_from_state(m, st.s.x.head<kNq>(), st.s.x.tail<kNq>(), stance);
       const Reconstruction r = reconstruct_step_time(m, ss, contact_posture(), *gait.leg[swing].step_length_m,
                                                      ss.com_vx_m_per_s, kQuietReplan);
-      if (r.ok) planned_samples = samples_in_phase + samples_of(r.step_time_s + ctrl.swing_time_offset_s);
+      if (r.ok) planned_samples = samples_in_phase + swing_samples_of(r.step_time_s);
     }
     build_problem(prob);
     prob.stance = stance_flags();
@@ -424,8 +426,12 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
 
     // 2. the plant over one sample, recording at the record rate, stopping at every event
     const auto t_plant = clock::now();
-    const double t_end = (ctrl.samples_start_at_heel_contact && phase == Phase::kDoubleSupport)
-                             ? std::min(st.s.t_s + dt, phase_start + gait.double_support_time_s)
+    // with samples_start_at_heel_contact the sample across the planned double-support end is
+    // cut there (the samples after it, with double_support_ends_at_toe_off, are whole again)
+    const double ds_end_s = phase_start + gait.double_support_time_s;
+    const double t_end = (ctrl.samples_start_at_heel_contact && phase == Phase::kDoubleSupport &&
+                          st.s.t_s < ds_end_s - 1e-12)
+                             ? std::min(st.s.t_s + dt, ds_end_s)
                              : st.s.t_s + dt;
     bool failed = false;
     bool heel_contact = false, stuck = false;

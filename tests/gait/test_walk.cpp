@@ -190,6 +190,25 @@ TEST(GaitWalk, SamplesStartAtTheHeelContactWhenAsked) {
   }
 }
 
+// With double_support_ends_at_toe_off as well, the double support may outlast its planned
+// 0.17 s; only the sample across the planned end is cut there, and the samples after it are
+// whole ones (none of zero length).
+TEST(GaitWalk, SamplesFromTheHeelContactStayWholePastThePlannedDoubleSupport) {
+  const gait::WalkResult r = basic_walk([](config::RunConfig& c) {
+    c.controller.qdmc.samples_start_at_heel_contact = true;
+    c.controller.qdmc.double_support_ends_at_toe_off = true;
+  }, 1.5);
+  ASSERT_GE(r.steps.size(), 2u) << r.status << ": " << r.message;
+  ASSERT_TRUE(r.steps[0].complete);
+  const double ds_end = r.steps[0].t_heel_contact_s + 0.17;
+  EXPECT_GT(r.steps[0].t_next_toe_off_s, ds_end + 0.01);  // outlasted its plan: samples past the end
+  for (std::size_t k = 1; k < r.samples.size(); ++k) {
+    const double t0 = r.samples[k - 1].t_s, t1 = r.samples[k].t_s;
+    EXPECT_GT(t1 - t0, 1e-6) << "sample " << k << " at " << t1;
+    if (t0 > ds_end + 1e-9 && t1 <= r.steps[0].t_next_toe_off_s) EXPECT_NEAR(t1 - t0, 0.015, 1e-9) << k;
+  }
+}
+
 // controller.swing_time_offset (a diagnostic, session 16): the swing's horizon is App. B's step
 // time plus the offset, at the toe-off and at the re-plans; from the same start the first
 // swing's plan is the same, and its first horizon longer by the offset's two samples.
