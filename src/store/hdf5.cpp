@@ -840,6 +840,15 @@ File::File(const std::string& path, FileMode mode) : Location(path, "/"), mode_(
   // lock as usual, but do not fail on file systems without locking support (some NFS)
   c.ok(H5Pset_file_locking(fapl.get(), 1, 1), "H5Pset_file_locking");
 #endif
+  if (mode == FileMode::kCreateTruncate || mode == FileMode::kCreateExclusive) {
+    // HDF5 opens a device or a pipe (e.g. /dev/null) as if it were a file, fails later, and
+    // 1.10 then crashes in its exit handler with the half-closed file: refuse it here
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) &&
+        !std::filesystem::is_directory(st))
+      c.fail("H5Fcreate", "'" + path + "' exists and is not a regular file (a device, pipe or socket)");
+  }
   switch (mode) {
     case FileMode::kCreateTruncate:
       id_ = FileId(c.id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "H5Fcreate"));

@@ -333,6 +333,12 @@ TEST(SimulateCli, UnwritableOutputExitsTwoNamingThePath) {
                              quote(fs::temp_directory_path().string()));
   EXPECT_EQ(d.rc, 2) << d.err;
   EXPECT_NE(d.err.find("cannot create the output file"), std::string::npos) << d.err;
+
+  // a device is refused before HDF5 opens it (HDF5 1.10 crashed at exit on -o /dev/null)
+  const Result n = run_biped("simulate " + quote(config("passive_drop.yaml")) + " -o /dev/null");
+  EXPECT_EQ(n.rc, 2) << n.err;
+  EXPECT_NE(n.err.find("'/dev/null' exists and is not a regular file"), std::string::npos) << n.err;
+  EXPECT_TRUE(n.out.empty()) << n.out;
 }
 
 TEST(SimulateCli, UnknownFlagExitsTwo) {
