@@ -100,6 +100,10 @@ if(BIPED_BUILD_TESTS)
   add_test(NAME ScriptSwingReport COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_swing_report.py)
   set_tests_properties(ScriptSwingReport PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 120
                        SKIP_RETURN_CODE 77)
+  # scripts/move_shares.py: its sums and leg roles on a synthetic debug log, then a one-cycle
+  # walk's BIPED_DEBUG=3 shares (about 2 s)
+  add_test(NAME ScriptMoveShares COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_move_shares.py)
+  set_tests_properties(ScriptMoveShares PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 300)
   # scripts/stride_map.py: finite differences and eigenvalues of known linear maps, then the
   # one-step map of a short walk (53 walks of about one step, about 20 s; minutes under the sanitizers)
   add_test(NAME ScriptStrideMap COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_stride_map.py)

@@ -2,6 +2,7 @@
 // the formulation choices.
 #include "control/qdmc.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -386,6 +387,43 @@ Eigen::MatrixXd QdmcSolver::dense_dynamic_matrix(const Eigen::Ref<const Eigen::M
         for (int s = 0; s < nu_; ++s)
           A(r * P_eff + m - 1, s * nb + b) = S(r, (m - j[b] - 1) * nu_ + s);
   return A;
+}
+
+// ---- the first move split by objective (diagnostic) -----------------------------------------
+
+Eigen::MatrixXd QdmcSolver::first_move_shares(const QdmcObjectives& o, const Eigen::Ref<const Eigen::MatrixXd>& S,
+                                              const Eigen::Ref<const Eigen::MatrixXd>& y_free,
+                                              const Eigen::Ref<const Eigen::VectorXd>& u_prev, int P) const {
+  const int Pe = effective_horizon(P);
+  std::vector<int> j(Pe + 1);
+  const int nb = layout_blocks(Pe, j.data());
+  const Eigen::MatrixXd A = dense_dynamic_matrix(S, Pe);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nu_ * nb, nu_ * nb);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nu_ * nb, ny_ + 1);
+  for (int r = 0; r < ny_; ++r) {
+    const OutputObjective& out = o.outputs[r];
+    const int k_end = end_sample(out, P);
+    const double g2 = out.weight * out.weight;
+    for (int m = 1; m <= Pe; ++m) {
+      if (g2 == 0.0 || (out.kind == OutputKind::EndPoint && m != k_end)) continue;
+      const auto row = A.row(r * Pe + m - 1);
+      H.noalias() += g2 * row.transpose() * row;
+      rhs.col(r) += g2 * (o.y_ref(r, m - 1) - y_free(r, m - 1)) * row.transpose();
+    }
+  }
+  for (int s = 0; s < nu_; ++s) {
+    const double l2 = o.move_suppression[s] * o.move_suppression[s];
+    const double rho2 = o.input_weight[s] * o.input_weight[s];
+    for (int b = 0; b < nb; ++b) {
+      H(s * nb + b, s * nb + b) += l2;
+      for (int b2 = 0; b2 < nb; ++b2) H(s * nb + b, s * nb + b2) += rho2 * (Pe - std::max(j[b], j[b2]));
+      rhs(s * nb + b, ny_) -= rho2 * (Pe - j[b]) * u_prev[s];
+    }
+  }
+  const Eigen::MatrixXd x = H.ldlt().solve(rhs);
+  Eigen::MatrixXd shares(nu_, ny_ + 1);
+  for (int s = 0; s < nu_; ++s) shares.row(s) = x.row(s * nb);
+  return shares;
 }
 
 // ---- square-root factor (QdmcSettings::square_root_condition) ---------------------------------

@@ -199,6 +199,19 @@ class QdmcSolver {
   Eigen::MatrixXd dense_dynamic_matrix(const Eigen::Ref<const Eigen::MatrixXd>& S,
                                        int P_eff) const;
 
+  // Eq. 14 split by objective (a diagnostic: dense, allocates; BIPED_DEBUG=3 prints it, README
+  // "Which objective asks for a torque").  Unconstrained, the first move is linear in the
+  // errors e_r = y_ref,r − y*_r and in u(k−1):
+  //     Δu(k) = [H⁻¹ (Σ_r A_rᵀ Γ_r² e_r − Σ_s ρ_s² u_s(k−1) L_sᵀ1)]_first,   H as in solve(),
+  // so each term is one objective's share of this sample's move.  Returns nu × (ny + 1):
+  // column r < ny is output r's share of each input's first move, column ny the input
+  // weight's; the row sums are Eq. 14's first move, the QP's when no limit is active (with
+  // active limits the QP's move differs, and the shares still say what each objective asks).
+  // The same in either QdmcVariables (the optimum does not depend on them).
+  Eigen::MatrixXd first_move_shares(const QdmcObjectives& objectives, const Eigen::Ref<const Eigen::MatrixXd>& S,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& y_free,
+                                    const Eigen::Ref<const Eigen::VectorXd>& u_prev, int P) const;
+
  private:
   struct Pair {
     int d, L, b, b2;  // block diagonal d = j_b2 − j_b, prefix length L = P_eff − j_b2

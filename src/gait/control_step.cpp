@@ -161,6 +161,22 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
         std::fprintf(stderr, ";");
       }
     }
+    if (std::string(std::getenv("BIPED_DEBUG")) == "3" && sr.status == control::SampleStatus::Ok) {
+      // each objective's share of this sample's move (Eq. 14 split, QdmcSolver::first_move_shares):
+      // per actuated joint, the n objectives' shares, the input weight's, their sum, the QP's move
+      const Eigen::MatrixXd sh = I.qdmc.solver().first_move_shares(I.obj, I.qdmc.step_response(),
+                                                                   I.qdmc.free_response(), u, p.horizon);
+      std::fprintf(stderr, " CONTRIB");
+      for (int s = 0; s < sh.rows(); ++s) {
+        std::fprintf(stderr, " j%d:", I.plant.actuated_joints()[s]);
+        for (int r = 0; r < n; ++r) std::fprintf(stderr, "%.3f,", sh(s, r));
+        std::fprintf(stderr, "%.3f,sum=%.3f,qp=%.3f", sh(s, sh.cols() - 1), sh.row(s).sum(), I.qdmc.u_next()[s] - u[s]);
+      }
+      std::fprintf(stderr, " STANCE%d%d NAMES", (int)p.stance[0], (int)p.stance[1]);
+      for (int r = 0; r < n; ++r)
+        std::fprintf(stderr, "%s%s", r ? "," : "", p.objectives[r].name ? p.objectives[r].name->c_str() : "limit");
+      std::fprintf(stderr, ";");
+    }
     std::fprintf(stderr, " u=");
     for (int i = 0; i < u.size(); ++i) std::fprintf(stderr, "%.0f ", I.qdmc.u_next()[i]);
     if (sr.status != control::SampleStatus::Ok) {

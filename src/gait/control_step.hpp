@@ -18,6 +18,7 @@ struct StageTiming;
 
 // One output's role in this sample: an objective (weight > 0) and/or a limit.
 struct SampleObjective {
+  const std::string* name = nullptr;  // the output's config name (diagnostics), if it has one
   double weight = 0.0;
   bool end_point = false;
   double reference = 0.0;

@@ -260,6 +260,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     p.objectives.clear();
     for (const Objective& o : ps.objectives) {
       SampleObjective so;
+      so.name = &o.output.name;
       so.weight = o.weight;
       so.end_point = o.end_point;
       so.reference = o.reconstructed ? ((o.output.quantity == Quantity::kComVelocityX) ? speed_ref : swing_thigh_ref_deg)
@@ -269,6 +270,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     }
     auto add_objective = [&](const OutputSpec& spec, double reference, double weight, bool end_point) {
       SampleObjective so;
+      so.name = &spec.name;
       so.weight = weight;
       so.end_point = end_point;
       so.reference = reference;
@@ -312,6 +314,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
           continue;
       }
       SampleObjective so;
+      so.name = &l.output.name;
       so.weight = 0.0;
       so.y_min = l.min;
       so.y_max = l.max;

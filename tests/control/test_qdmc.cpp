@@ -400,6 +400,53 @@ TEST(QdmcInputWeight, EqualsEq14WithTheInputsOwnWeight) {
   }
 }
 
+// The first move split by objective (QdmcSolver::first_move_shares): the shares sum to Eq. 14's
+// first move (the dense reference above), and each share is the move the QP itself makes when
+// that objective's error is the only one (the others' references set to their free response,
+// u(k−1) = 0 so the input weight asks nothing): H does not depend on the errors.
+TEST(QdmcShares, SumToEq14AndEachIsTheMoveForItsErrorAlone) {
+  std::mt19937 rng(91);
+  std::uniform_real_distribution<double> U(0.2, 1.0);
+  for (const Case& c : cases()) {
+    const int Pe = std::max(c.P, c.P_min);
+    QdmcObjectives o(c.nu, c.ny, Pe);
+    MatrixXd S, y_free;
+    VectorXd u_prev;
+    fill_random_problem(rng, c, o, S, y_free, u_prev);
+    for (int s = 0; s < c.nu; ++s) o.input_weight(s) = (s == 0) ? 0.0 : U(rng);
+    const Dense d = build_dense(o, S, y_free, u_prev, c.P, c.P_min, c.blocks);
+    const VectorXd du = d.eq14();
+    const int nb = static_cast<int>(du.size()) / c.nu;
+    for (QdmcVariables vars : {QdmcVariables::Moves, QdmcVariables::AbsoluteInputs}) {
+      QdmcSettings set;
+      set.min_horizon = c.P_min;
+      set.block_lengths = c.blocks;
+      set.variables = vars;
+      QdmcSolver solver(c.nu, c.ny, Pe, set);
+      const MatrixXd sh = solver.first_move_shares(o, S, y_free, u_prev, c.P);
+      ASSERT_EQ(sh.rows(), c.nu);
+      ASSERT_EQ(sh.cols(), c.ny + 1);
+      for (int s = 0; s < c.nu; ++s)
+        EXPECT_NEAR(sh.row(s).sum(), du(s * nb), 1e-10 * (1 + du.norm())) << c.name << " input " << s;
+      QdmcObjectives unweighted = o;
+      unweighted.input_weight.setZero();
+      EXPECT_EQ(solver.first_move_shares(unweighted, S, y_free, u_prev, c.P).col(c.ny).norm(), 0.0) << c.name;
+      for (int r = 0; r <= c.ny; ++r) {
+        QdmcObjectives alone = o;
+        for (int r2 = 0; r2 < c.ny; ++r2)
+          if (r2 != r) alone.y_ref.row(r2).head(Pe) = y_free.row(r2).head(Pe);
+        const VectorXd u0 = (r == c.ny) ? u_prev : VectorXd::Zero(c.nu);
+        if (r == c.ny) alone.y_ref.topLeftCorner(c.ny, Pe) = y_free.leftCols(Pe);
+        ASSERT_EQ(solver.solve(alone, S, y_free, u0, c.P).status, QpStatus::Solved) << c.name;
+        for (int s = 0; s < c.nu; ++s)
+          EXPECT_NEAR(solver.u_next()(s) - u0(s), sh(s, r), 1e-9 * (1 + sh.norm()))
+              << c.name << " output " << r << " input " << s
+              << (vars == QdmcVariables::Moves ? " moves" : " absolute");
+      }
+    }
+  }
+}
+
 TEST(QdmcConstraints, InfeasibleOutputLimitIsAStatus) {
   std::mt19937 rng(23);
   const Case c{"", 2, 2, 10, 2, {OutputKind::Continuous, OutputKind::Continuous}, {0, 0}, {}};
