@@ -22,6 +22,11 @@ bool parse_output_name(const std::string& name, OutputSpec& out) {
     out.part = 0;
     return true;
   }
+  if (name == "trunk_rate") {
+    out.quantity = Quantity::kSegmentRate;
+    out.part = 0;
+    return true;
+  }
   if (name == "com_velocity_x") {
     out.quantity = Quantity::kComVelocityX;
     return true;
@@ -59,7 +64,7 @@ bool parse_output_name(const std::string& name, OutputSpec& out) {
 }
 
 std::string output_name_help() {
-  return "trunk_angle, com_velocity_x, or <leg>_<what> with <leg> one of swing, stance, front, back, "
+  return "trunk_angle, trunk_rate, com_velocity_x, or <leg>_<what> with <leg> one of swing, stance, front, back, "
          "right, left and <what> one of hip_flexion, knee_flexion, ankle_dorsiflexion, thigh_angle, "
          "shank_angle, foot_angle, thigh_rate, shank_rate, foot_rate, hip_rate, knee_rate, ankle_rate, "
          "heel_normal_force, "

@@ -62,7 +62,7 @@ struct OutputSpec {
 };
 
 // Parses names such as "swing_knee_flexion", "stance_hip_flexion", "back_ankle_dorsiflexion",
-// "swing_thigh_angle", "swing_shank_angle", "trunk_angle", "com_velocity_x",
+// "swing_thigh_angle", "swing_shank_angle", "trunk_angle", "trunk_rate", "com_velocity_x",
 // "front_heel_normal_force". Returns false for an unknown name.
 bool parse_output_name(const std::string& name, OutputSpec& out);
 // Every accepted output name pattern, for error messages and docs.

@@ -84,6 +84,16 @@ TEST(GaitOutputs, RatesAreTheTimeDerivativesOfAnglesAndPointPositions) {
       gait::Roles roles;
       roles.stance_or_front = model::kRight;
       roles.swing_or_back = model::kLeft;
+      {  // trunk_rate = d/dt of trunk_angle (forward +)
+        gait::OutputSpec a, r;
+        ASSERT_TRUE(gait::parse_output_name("trunk_angle", a));
+        ASSERT_TRUE(gait::parse_output_name("trunk_rate", r));
+        EXPECT_EQ(r.quantity, gait::Quantity::kSegmentRate);
+        const gait::ResolvedOutput ra = gait::resolve(a, roles), rr = gait::resolve(r, roles);
+        const double fd = (gait::BipedPlant::output_value(m, ra, sp) - gait::BipedPlant::output_value(m, ra, sm)) / (2 * h);
+        EXPECT_NEAR(gait::BipedPlant::output_value(m, rr, s), fd, 1e-6) << "trunk trial " << trial;
+        EXPECT_GT(std::fabs(fd), 1e-3) << "trunk trial " << trial;  // the state does turn the trunk
+      }
       for (const char* leg : {"swing_", "stance_"}) {
         for (const char* seg : {"thigh", "shank", "foot"}) {
           gait::OutputSpec a, r;
@@ -120,6 +130,7 @@ TEST(GaitOutputs, RatesAreTheTimeDerivativesOfAnglesAndPointPositions) {
   }
   EXPECT_NE(gait::output_name_help().find("heel_velocity"), std::string::npos);
   EXPECT_NE(gait::output_name_help().find("thigh_rate"), std::string::npos);
+  EXPECT_NE(gait::output_name_help().find("trunk_rate"), std::string::npos);
 }
 
 // A state at rest with the right foot pitched `pitch` rad (toe up +; 0 flat) and its heel
