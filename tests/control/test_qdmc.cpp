@@ -340,17 +340,28 @@ TEST(QdmcConstraints, SquareRootFactorGivesTheSameAnswer) {
 // Δu = (AᵀΓᵀΓA + ΛᵀΛ + ρ²LᵀL)⁻¹ (AᵀΓᵀΓe − ρ²Lᵀ1 u(k−1)), per input s. Every case, both
 // variable formulations, structured and dense, and the square-root factor; one input left
 // unweighted. And what the weight does: the first move takes the inputs towards zero.
+// A random problem of case c with an input weight on every input but `unweighted`, and its
+// dense reference.
+struct WeightedProblem {
+  QdmcObjectives o;
+  MatrixXd S, y_free;
+  VectorXd u_prev;
+  Dense d;
+};
+WeightedProblem weighted_problem(std::mt19937& rng, const Case& c, int unweighted) {
+  std::uniform_real_distribution<double> U(0.2, 1.0);
+  WeightedProblem p{QdmcObjectives(c.nu, c.ny, std::max(c.P, c.P_min)), {}, {}, {}, {}};
+  fill_random_problem(rng, c, p.o, p.S, p.y_free, p.u_prev);
+  for (int s = 0; s < c.nu; ++s) p.o.input_weight(s) = (s == unweighted) ? 0.0 : U(rng);
+  p.d = build_dense(p.o, p.S, p.y_free, p.u_prev, c.P, c.P_min, c.blocks);
+  return p;
+}
+
 TEST(QdmcInputWeight, EqualsEq14WithTheInputsOwnWeight) {
   std::mt19937 rng(77);
-  std::uniform_real_distribution<double> U(0.2, 1.0);
   for (const Case& c : cases()) {
     const int Pe = std::max(c.P, c.P_min);
-    QdmcObjectives o(c.nu, c.ny, Pe);
-    MatrixXd S, y_free;
-    VectorXd u_prev;
-    fill_random_problem(rng, c, o, S, y_free, u_prev);
-    for (int s = 0; s < c.nu; ++s) o.input_weight(s) = (s == 1) ? 0.0 : U(rng);
-    const Dense d = build_dense(o, S, y_free, u_prev, c.P, c.P_min, c.blocks);
+    const auto [o, S, y_free, u_prev, d] = weighted_problem(rng, c, 1);
     const MatrixXd H = d.H();
     const VectorXd g = d.g();
     const VectorXd du = d.eq14();
@@ -406,15 +417,9 @@ TEST(QdmcInputWeight, EqualsEq14WithTheInputsOwnWeight) {
 // u(k−1) = 0 so the input weight asks nothing): H does not depend on the errors.
 TEST(QdmcShares, SumToEq14AndEachIsTheMoveForItsErrorAlone) {
   std::mt19937 rng(91);
-  std::uniform_real_distribution<double> U(0.2, 1.0);
   for (const Case& c : cases()) {
     const int Pe = std::max(c.P, c.P_min);
-    QdmcObjectives o(c.nu, c.ny, Pe);
-    MatrixXd S, y_free;
-    VectorXd u_prev;
-    fill_random_problem(rng, c, o, S, y_free, u_prev);
-    for (int s = 0; s < c.nu; ++s) o.input_weight(s) = (s == 0) ? 0.0 : U(rng);
-    const Dense d = build_dense(o, S, y_free, u_prev, c.P, c.P_min, c.blocks);
+    const auto [o, S, y_free, u_prev, d] = weighted_problem(rng, c, 0);
     const VectorXd du = d.eq14();
     const int nb = static_cast<int>(du.size()) / c.nu;
     for (QdmcVariables vars : {QdmcVariables::Moves, QdmcVariables::AbsoluteInputs}) {
