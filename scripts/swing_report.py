@@ -22,7 +22,8 @@ swing hip's largest active moment in the swing (N m, flexion +). And where App. 
 starts and ends: the CoM's horizontal distance ahead of the stance ankle at toe-off and at the
 end of the swing (m, < 0 behind; the ankle from q and the file's body geometry).
 
-Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json] [--push-off]
+Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json]
+                                                [--push-off | --forces [--model MODEL.json]]
 
 --push-off: per push-off phase (double support, heel contact to the back toe's lift-off)
 instead: its duration, the CoM's horizontal speed at its start and end (V_TO) and its vertical
@@ -35,6 +36,28 @@ swing's start: the front foot's angle at heel contact (deg, toe up +), the CoM's
 travel over the double support, the front ankle's own move forward as that foot turns flat
 about its heel, and the CoM ahead (+) of the front ankle at toe-off (= the next swing's
 CoM-ank).
+
+--forces: per swing instead, where the CoM's horizontal speed goes. The ground's horizontal
+force, integrated over the swing and divided by the body mass, is the CoM's change of speed
+(dvx; gravity has no horizontal part). Taking moments about the stance ankle a (c the CoM,
+r_i and F_i the contact points and their forces, F their sum, h = c_y − a_y),
+    F_x = (c_x − a_x) F_y / h  −  M_a / h  +  L'_c / h,
+    M_a = Σ (r_i − a) × F_i (the ground's moment about the ankle),  L'_c = Σ (r_i − c) × F_i,
+an identity (over the single support: the swing's longest run of samples in which the swing
+foot bears no force, which leaves out a toe that scrapes at the toe-off, a scuff, and the
+landing): App. B's pendulum about the ankle (with the actual vertical force), the ankle's
+share (a CoP ahead of the ankle, M_a > 0, brakes: the ankle's plantar-flexion moment), and
+the rate of the body's angular momentum about its own CoM (the ground's force not aimed
+along the ankle–CoM line: the swing leg's and the trunk's rotation). Each integrated over the
+single support / m gives its share of dvx (pend, ankle, spin: m/s, they sum to dvx); and
+Fy/mg, the mean vertical force over the body weight. App. B's pendulum has only the first.
+Columns: T, the swing; SS, the single support integrated (shorter where the swing foot
+scuffs); the CoM's speed at its start and end (vx SS0, vx SS1); a swing whose foot never
+leaves the ground is left out. With --model MODEL.json (`biped model CONFIG --json` of the
+walk's config), also the change over the single support of the body's angular momentum about
+its CoM (kg m²/s, counter-clockwise +: a body pitching forward loses it) by part: the trunk,
+the swing leg and the stance leg (each segment's I ω + m (p − c) × (v − v_c)), their sum
+(dL), and the ground's angular impulse about the CoM (ground), which by Euler's law is dL.
 
 --skip N: leave out the first N swings (or push-offs) from the mean row (default 2: the
 start's transient); when there are no more than N, the mean row is over all of them.
@@ -140,6 +163,126 @@ def swings(run, np):
 JOINTS = ("hip", "knee", "ankle")
 
 
+def angular_momentum(run, np, model):
+    """{segment name: its angular momentum about the whole body's CoM per sample, kg m²/s}
+    (I ω + m (p − c) × (v − v_c), p and v the segment's CoM, from q, q̇ and the segments of
+    `model`, the JSON of `biped model CONFIG --json`)."""
+    seg = {s["name"]: s for s in model["segments"]}
+    t = run["time"][:]
+    q = run["q"][:]
+    qd = run["qd"][:] if "qd" in run else np.gradient(q, t, axis=0)
+    c = run["com"][:]
+    vc = run["com_velocity"][:]
+
+    def at(origin, j, local):
+        # a point fixed in segment j (coordinate j of q), from its origin (position, velocity)
+        r = np.stack([np.cos(q[:, j]) * local[0] - np.sin(q[:, j]) * local[1],
+                      np.sin(q[:, j]) * local[0] + np.cos(q[:, j]) * local[1]], axis=1)
+        w = qd[:, j:j + 1]
+        return origin[0] + r, origin[1] + w * np.stack([-r[:, 1], r[:, 0]], axis=1)
+    hip = (q[:, :2], qd[:, :2])
+    pos = {"trunk": (at(hip, 2, seg["trunk"]["com_local_m"]), 2)}
+    for side, k in (("r", 3), ("l", 6)):
+        knee = at(hip, k, (0.0, -seg["thigh_" + side]["length_m"]))
+        ankle = at(knee, k + 1, (0.0, -seg["shank_" + side]["length_m"]))
+        for name, origin, j in (("thigh", hip, k), ("shank", knee, k + 1), ("foot", ankle, k + 2)):
+            pos[name + "_" + side] = (at(origin, j, seg[name + "_" + side]["com_local_m"]), j)
+    out = {}
+    for name, ((p, v), j) in pos.items():
+        d, dv = p - c, v - vc
+        out[name] = seg[name]["inertia_kgm2"] * qd[:, j] + seg[name]["mass_kg"] * (d[:, 0] * dv[:, 1] - d[:, 1] * dv[:, 0])
+    return out
+
+
+def force_splits(run, np, model=None):
+    """One dict per swing that ended: the CoM's horizontal change of speed split by the
+    ground's force into the pendulum's, the ankle's and the spin's shares (--forces); with
+    `model`, also the change of each part's angular momentum about the CoM over it."""
+    import plot_gait
+    text = run.file.attrs.get("config_yaml", "")
+    text = text.decode() if isinstance(text, bytes) else str(text)
+    g = plot_gait.geometry_from(plot_gait.parse_config(text))
+    t = run["time"][:]
+    q = run["q"][:]
+    c = run["com"][:]
+    vx = run["com_velocity"][:, 0]
+    grf = run["grf"][:]  # sample x (heel_r, ball_r, heel_l, ball_l) x (fx, fy)
+    steps = run["steps"]
+    mass = g["mass"]
+    L = angular_momentum(run, np, model) if model else None
+    out = []
+    for i in range(len(steps["t_toe_off"])):
+        t0 = float(steps["t_toe_off"][i])
+        t1 = float(steps["t_heel_contact"][i])
+        swing_side = int(steps["swing_side"][i])
+        st = 1 - swing_side
+        # single support: from the toe-off to the first sample at which the swing foot bears
+        # a force (its landing, or a scuff), so that no impact spike enters the integrals
+        window = np.flatnonzero((t >= t0) & (t <= t1))
+        loaded = np.abs(grf[window, 2 * swing_side:2 * swing_side + 2, :]).sum(axis=(1, 2)) > 0.0
+        if not t1 > t0 or (~loaded).sum() < 2:
+            continue
+        # the longest run of samples with the swing foot unloaded
+        edges = np.flatnonzero(np.diff(np.concatenate([[1], loaded.astype(int), [1]])))
+        runs = list(zip(edges[0::2], edges[1::2]))  # [start, stop) of each unloaded run
+        start, stop = max(runs, key=lambda r: r[1] - r[0])
+        m = np.zeros(len(t), dtype=bool)
+        m[window[start:stop]] = True
+        if m.sum() < 2:
+            continue
+        ax = q[m, 0] + g["thigh"] * np.sin(q[m, 3 + 3 * st]) + g["shank"] * np.sin(q[m, 4 + 3 * st])
+        ay = q[m, 1] - g["thigh"] * np.cos(q[m, 3 + 3 * st]) - g["shank"] * np.cos(q[m, 4 + 3 * st])
+        F = grf[m].sum(axis=1)
+        Ma = np.zeros(m.sum())
+        Lc = np.zeros(m.sum())
+        for side in (0, 1):
+            # the contact points from each foot's ankle and angle (foot frame: x forward, y up)
+            sx = q[m, 0] + g["thigh"] * np.sin(q[m, 3 + 3 * side]) + g["shank"] * np.sin(q[m, 4 + 3 * side])
+            sy = q[m, 1] - g["thigh"] * np.cos(q[m, 3 + 3 * side]) - g["shank"] * np.cos(q[m, 4 + 3 * side])
+            phi = q[m, 5 + 3 * side]
+            for k, name in enumerate(("heel", "ball")):
+                px, py = g[name]
+                rx = sx + np.cos(phi) * px - np.sin(phi) * py
+                ry = sy + np.sin(phi) * px + np.cos(phi) * py
+                fx, fy = grf[m, 2 * side + k, 0], grf[m, 2 * side + k, 1]
+                Ma += (rx - ax) * fy - (ry - ay) * fx
+                Lc += (rx - c[m, 0]) * fy - (ry - c[m, 1]) * fx
+        h = c[m, 1] - ay
+        tm = t[m]
+        integral = lambda y: float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(tm)) / mass)
+        out.append({
+            "step": i + 1, "swing_side": "left" if swing_side else "right", "T_actual_s": t1 - t0,
+            "single_support_s": float(tm[-1] - tm[0]),
+            "com_vx_toe_off_m_per_s": float(vx[m][0]), "com_vx_end_m_per_s": float(vx[m][-1]),
+            "dvx_m_per_s": integral(F[:, 0]),
+            "dvx_pendulum_m_per_s": integral((c[m, 0] - ax) * F[:, 1] / h),
+            "dvx_ankle_m_per_s": integral(-Ma / h),
+            "dvx_spin_m_per_s": integral(Lc / h),
+            "fy_over_body_weight": float(F[:, 1].mean() / (mass * g["gravity"])),
+        })
+        if L is not None:
+            # the body's angular momentum about its CoM, its change over the single support by
+            # part (kg m²/s), and the ground's angular impulse about the CoM (Euler: the same)
+            a, b = np.flatnonzero(m)[[0, -1]]
+            legs = {"swing": "rl"[swing_side], "stance": "rl"[st]}
+            change = lambda names: float(sum(L[n][b] - L[n][a] for n in names))
+            out[-1]["dL_trunk"] = change(["trunk"])
+            for role, sfx in legs.items():
+                out[-1]["dL_%s_leg" % role] = change([p + "_" + sfx for p in ("thigh", "shank", "foot")])
+            out[-1]["dL_total"] = change(list(L))
+            out[-1]["ground_angular_impulse"] = float(np.sum(0.5 * (Lc[1:] + Lc[:-1]) * np.diff(tm)))
+    return out
+
+
+FORCE_COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("single_support_s", "SS (s)", "%.3f"),
+                 ("com_vx_toe_off_m_per_s", "vx SS0", "%.2f"), ("com_vx_end_m_per_s", "vx SS1", "%.2f"), ("dvx_m_per_s", "dvx", "%+.3f"),
+                 ("dvx_pendulum_m_per_s", "pend", "%+.3f"), ("dvx_ankle_m_per_s", "ankle", "%+.3f"),
+                 ("dvx_spin_m_per_s", "spin", "%+.3f"), ("fy_over_body_weight", "Fy/mg", "%.3f"),
+                 ("dL_trunk", "dL trunk", "%+.2f"), ("dL_swing_leg", "dL swing", "%+.2f"),
+                 ("dL_stance_leg", "dL stance", "%+.2f"), ("dL_total", "dL", "%+.2f"),
+                 ("ground_angular_impulse", "ground", "%+.2f")]
+
+
 def push_offs(run, np):
     """One dict per push-off phase that ended (heel contact to the next toe-off)."""
     t = run["time"][:]
@@ -230,7 +373,8 @@ def main(argv):
     args = argv[1:]
     as_json = "--json" in args
     push_off = "--push-off" in args
-    args = [a for a in args if a not in ("--json", "--push-off")]
+    forces = "--forces" in args
+    args = [a for a in args if a not in ("--json", "--push-off", "--forces")]
     skip = 2
     if "--skip" in args:
         k = args.index("--skip")
@@ -240,7 +384,18 @@ def main(argv):
             print("swing_report.py: --skip needs a whole number", file=sys.stderr)
             return 2
         del args[k:k + 2]
-    if len(args) != 1 or skip < 0:
+    model = None
+    if "--model" in args:
+        k = args.index("--model")
+        try:
+            with open(args[k + 1]) as mf:
+                model = json.load(mf)
+            model["segments"]
+        except (IndexError, OSError, ValueError, KeyError, TypeError) as e:
+            print("swing_report.py: --model needs the JSON of `biped model CONFIG --json` (%s)" % e, file=sys.stderr)
+            return 2
+        del args[k:k + 2]
+    if len(args) != 1 or skip < 0 or (push_off and forces) or (model is not None and not forces):
         print(__doc__.strip(), file=sys.stderr)
         return 2
     try:
@@ -258,9 +413,13 @@ def main(argv):
         if "runs/0" not in f:
             print("swing_report.py: %s holds no runs/0 (a `biped simulate` file)" % args[0], file=sys.stderr)
             return 2
-        rows = (push_offs if push_off else swings)(f["runs/0"], np)
+        run = f["runs/0"]
+        if forces and not all(k in run for k in ("q", "com", "grf")):
+            print("swing_report.py: --forces needs /runs/0/q, com and grf", file=sys.stderr)
+            return 2
+        rows = push_offs(run, np) if push_off else force_splits(run, np, model) if forces else swings(run, np)
     columns, kind, side_key = (PUSH_OFF_COLUMNS, "push_offs", "front_side") if push_off else \
-        (COLUMNS, "swings", "swing_side")
+        (FORCE_COLUMNS, "swings", "swing_side") if forces else (COLUMNS, "swings", "swing_side")
     columns = [c for c in columns if all(c[0] in r for r in rows)]  # a file without q or com: fewer
     mean = mean_row(rows, skip, columns, kind)
     if as_json:

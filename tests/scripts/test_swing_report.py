@@ -147,6 +147,46 @@ with tempfile.TemporaryDirectory() as tmp:
     assert abs(p1["com_travel_m"] - 0.15) < 1e-9 and abs(p1["front_ankle_shift_m"] - 0.15) < 1e-9, p1
     assert abs(p1["com_ahead_of_front_ankle_toe_off_m"] + 0.2) < 1e-12, p1
 
+    # --forces on a static synthetic stance: right leg vertical, its ankle at the origin
+    # (hip at thigh + shank, plot_gait.py's default lengths), the CoM at (0.1, 1.0), the right
+    # ball (0.1649, -0.0741 from the ankle) pushing (-50, 700) N for the swing 0.2-0.7 s
+    # (on the recorded samples). Moments about the ankle: M_a = 0.1649 x 700 - (-0.0741)(-50);
+    # about the CoM: (0.1649 - 0.1) x 700 - (-0.0741 - 1.0)(-50); the pendulum 0.1 x 700 / 1.0.
+    fpath = os.path.join(tmp, "forces.h5")
+    with h5py.File(fpath, "w") as f:
+        r = f.create_group("runs/0")
+        r["time"] = t
+        qf = np.zeros((n, 9))
+        qf[:, 1] = 0.4655 + 0.4674
+        r["q"] = qf
+        r["com"] = np.tile([0.1, 1.0], (n, 1))
+        r["com_velocity"] = np.stack([1.2 - 50.0 / 80.0 * t, np.zeros(n)], axis=1)
+        g = np.zeros((n, 4, 2))
+        g[:, 1] = (-50.0, 700.0)
+        r["grf"] = g
+        s = r.create_group("steps")
+        s["t_toe_off"] = [0.2]
+        s["t_heel_contact"] = [0.7]
+        s["swing_side"] = [1.0]
+    a = report(fpath, "--forces")["swings"][0]
+    span = t[(t >= 0.2) & (t <= 0.7)]
+    span = span[-1] - span[0]  # the samples' span (0.499 s: t's 0.7 is a hair above 0.7)
+    Ma = 0.1649 * 700.0 - (-0.0741) * (-50.0)
+    Lc = (0.1649 - 0.1) * 700.0 - (-0.0741 - 1.0) * (-50.0)
+    assert abs(a["dvx_m_per_s"] - (-50.0 * span / 80.0)) < 1e-9, a
+    assert abs(a["dvx_pendulum_m_per_s"] - 70.0 * span / 80.0) < 1e-9, a
+    assert abs(a["dvx_ankle_m_per_s"] - (-Ma * span / 80.0)) < 1e-9, a
+    assert abs(a["dvx_spin_m_per_s"] - (Lc * span / 80.0)) < 1e-9, a
+    assert abs(a["fy_over_body_weight"] - 700.0 / (80.0 * 9.81)) < 1e-12, a
+    assert abs(a["dvx_m_per_s"] - (a["com_vx_end_m_per_s"] - a["com_vx_toe_off_m_per_s"])) < 1e-9, a
+    # a file without q, com or grf, and --forces with --push-off: usage errors
+    bare = os.path.join(tmp, "bare.h5")
+    with h5py.File(bare, "w") as f:
+        f["runs/0/time"] = t
+    for bad in ([bare, "--forces"], [fpath, "--forces", "--push-off"]):
+        r = subprocess.run([sys.executable, script, *bad], capture_output=True, text=True)
+        assert r.returncode == 2, (bad, r.returncode, r.stderr)
+
     # A real walk: one row per landed step, T as the step records give it.
     out = os.path.join(tmp, "walk.h5")
     r = subprocess.run([biped, "simulate", os.path.join(root, "configs", "basic_gait.yaml"), "-o", out,
@@ -161,6 +201,36 @@ with tempfile.TemporaryDirectory() as tmp:
         assert abs(row["T_actual_s"] - (t1 - t0)) < 1e-12
         assert row["swing_thigh_peak_deg"] >= row["swing_thigh_end_deg"] and 0 < row["swing_thigh_reference_deg"] < 60, row
         assert 0.2 < row["T_actual_s"] < 1.0 and 0.5 < row["com_vx_toe_off_m_per_s"] < 2.0, row
+    # --forces: the three shares sum to the ground's horizontal impulse / m exactly (an
+    # identity), and that is the CoM's change of speed (momentum) to the accuracy of the
+    # trapezoid rule on the 1 kHz samples of the contact's force: within 0.005 m/s in 16 of the
+    # basic gait's 22 single supports, at most 0.026 where an impact (the stance foot landing
+    # again after a flight) falls between two samples
+    fr = report(out, "--forces", "--skip", "0")["swings"]
+    assert 1 <= len(fr) <= len(landed), fr
+    errors = []
+    for row in fr:
+        parts = row["dvx_pendulum_m_per_s"] + row["dvx_ankle_m_per_s"] + row["dvx_spin_m_per_s"]
+        assert abs(parts - row["dvx_m_per_s"]) < 1e-12, row
+        errors.append(abs(row["dvx_m_per_s"] - (row["com_vx_end_m_per_s"] - row["com_vx_toe_off_m_per_s"])))
+        assert 0.5 < row["fy_over_body_weight"] < 1.5, row
+    assert max(errors) < 0.05 and sum(e < 0.01 for e in errors) >= len(errors) / 2, errors
+    # --model: the body's angular momentum about its CoM from the segments (q, q̇, the model's
+    # masses and inertias) changes over a single support by the ground's angular impulse about
+    # the CoM (Euler's law), to the same sampling of impacts (the basic gait's 22: 0.0-2.1 of
+    # 4-31 kg m²/s, the mean -23.21 against -23.27); the parts sum to the whole
+    model = os.path.join(tmp, "model.json")
+    r = subprocess.run([biped, "model", os.path.join(root, "configs", "basic_gait.yaml"), "--json"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    with open(model, "w") as f:
+        f.write(r.stdout)
+    for row in report(out, "--forces", "--model", model, "--skip", "0")["swings"]:
+        parts = row["dL_trunk"] + row["dL_swing_leg"] + row["dL_stance_leg"]
+        assert abs(parts - row["dL_total"]) < 1e-9 * (1 + abs(row["dL_total"])), row
+        assert abs(row["dL_total"] - row["ground_angular_impulse"]) < 0.1 * abs(row["dL_total"]) + 0.5, row
+    r = subprocess.run([sys.executable, script, out, "--model", model], capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr  # --model only with --forces
     # its push-offs: one per landed step followed by a toe-off, as long as the double support
     d = report(out, "--push-off")
     with h5py.File(out, "r") as f:
