@@ -20,6 +20,8 @@ Usage:
   /usr/bin/python3 scripts/move_shares.py --log FILE [--joint ...]   # a saved BIPED_DEBUG=3 stderr
 
 The mean row is over the phases of the joint's kind after the first N (default 2, the start).
+A walk that falls is read up to its fall. Exit code 2 on a usage error, an unreadable log or
+a config that biped rejects (its message on stderr).
 """
 import argparse
 import json
@@ -92,6 +94,11 @@ def shares_of(phase, joint):
     return {"t0": phase["t0"], "samples": len(phase["samples"]), "shares": acc, "sum": total, "qp": qp}
 
 
+def fail(message):
+    print("move_shares.py: " + message, file=sys.stderr)
+    sys.exit(2)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("config", nargs="?")
@@ -104,14 +111,17 @@ def main():
     a = ap.parse_args()
     role, _, typ = a.joint.partition("_")
     if typ not in TYPES or not any(role in r for r in ROLES.values()):
-        sys.exit("move_shares.py: --joint must be one of stance_, swing_, front_, back_ + hip, knee, ankle")
+        fail("--joint must be one of stance_, swing_, front_, back_ + hip, knee, ankle")
     if a.log:
-        with open(a.log) as f:
-            lines = f.readlines()
+        try:
+            with open(a.log) as f:
+                lines = f.readlines()
+        except OSError as e:
+            fail("cannot read %s: %s" % (a.log, e))
         status = None
     else:
         if not a.config:
-            sys.exit("move_shares.py: give CONFIG or --log FILE")
+            fail("give CONFIG or --log FILE")
         with tempfile.TemporaryDirectory() as tmp:
             cmd = [a.biped, "simulate", a.config, "--json", "-o", os.path.join(tmp, "walk.h5")]
             for kv in a.set:
@@ -128,7 +138,7 @@ def main():
             status = None
     rows = [r for r in (shares_of(p, a.joint) for p in phases_of(lines)) if r is not None]
     if not rows:
-        sys.exit("move_shares.py: no phase with a %s in the log (was it BIPED_DEBUG=3?)" % a.joint)
+        fail("no phase with a %s in the log (was it BIPED_DEBUG=3?)" % a.joint)
     names = []
     for r in rows:
         for n in r["shares"]:

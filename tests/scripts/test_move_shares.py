@@ -59,7 +59,7 @@ with tempfile.TemporaryDirectory() as tmp:
     d = run("--log", log, "--joint", "swing_hip")
     assert d["phases"][0]["shares"]["swing_thigh_angle"] == 62.0, d  # right stance: the left hip, 2 samples
     r = subprocess.run([sys.executable, script, "--log", log, "--joint", "elbow"], capture_output=True, text=True)
-    assert r.returncode != 0 and "--joint" in r.stderr, r.stderr
+    assert r.returncode == 2 and "--joint" in r.stderr, r.stderr
 
     # A real walk: one cycle of the basic gait, every joint.
     env = dict(os.environ, BIPED_DEBUG="3")
