@@ -319,19 +319,24 @@ void QdmcSolver::build_objective_structured(const QdmcObjectives& o,
 }
 
 // the inputs' own weight over the horizon (the file comment of qdmc.hpp): H += ρ² LᵀL,
-// g −= ρ² u(k−1) Lᵀ1, in the move variables (to_absolute, later, carries them over)
-void QdmcSolver::add_input_weight(const QdmcObjectives& o, const Eigen::Ref<const Eigen::VectorXd>& u_prev) {
-  const int nb = nb_, Pe = P_eff_;
-  const int* j = block_start_.data();
-  auto H = H_.topLeftCorner(n_, n_);
-  for (int s = 0; s < nu_; ++s) {
-    const double r2 = o.input_weight(s) * o.input_weight(s);
+// g −= ρ² u(k−1) Lᵀ1, in the move variables, for nb blocks starting at j[0..nb) over Pe samples
+void QdmcSolver::input_weight_terms(const Eigen::Ref<const Eigen::VectorXd>& rho,
+                                    const Eigen::Ref<const Eigen::VectorXd>& u_prev, const int* j, int nb, int Pe,
+                                    Eigen::Ref<Eigen::MatrixXd> H, Eigen::Ref<Eigen::VectorXd> g) {
+  for (int s = 0; s < rho.size(); ++s) {
+    const double r2 = rho(s) * rho(s);
     if (!(r2 > 0.0)) continue;
     for (int b = 0; b < nb; ++b) {
-      g_(s * nb + b) -= r2 * u_prev(s) * (Pe - j[b]);
+      g(s * nb + b) -= r2 * u_prev(s) * (Pe - j[b]);
       for (int b2 = 0; b2 < nb; ++b2) H(s * nb + b, s * nb + b2) += r2 * (Pe - std::max(j[b], j[b2]));
     }
   }
+}
+
+// this sample's QP (to_absolute, later, carries the terms over to the absolute variables)
+void QdmcSolver::add_input_weight(const QdmcObjectives& o, const Eigen::Ref<const Eigen::VectorXd>& u_prev) {
+  input_weight_terms(o.input_weight, u_prev, block_start_.data(), nb_, P_eff_, H_.topLeftCorner(n_, n_),
+                     g_.head(n_));
 }
 
 // ---- objective: dense reference ------------------------------------------------------------
@@ -411,15 +416,9 @@ Eigen::MatrixXd QdmcSolver::first_move_shares(const QdmcObjectives& o, const Eig
       rhs.col(r) += g2 * (o.y_ref(r, m - 1) - y_free(r, m - 1)) * row.transpose();
     }
   }
-  for (int s = 0; s < nu_; ++s) {
-    const double l2 = o.move_suppression[s] * o.move_suppression[s];
-    const double rho2 = o.input_weight[s] * o.input_weight[s];
-    for (int b = 0; b < nb; ++b) {
-      H(s * nb + b, s * nb + b) += l2;
-      for (int b2 = 0; b2 < nb; ++b2) H(s * nb + b, s * nb + b2) += rho2 * (Pe - std::max(j[b], j[b2]));
-      rhs(s * nb + b, ny_) -= rho2 * (Pe - j[b]) * u_prev[s];
-    }
-  }
+  for (int s = 0; s < nu_; ++s)
+    for (int b = 0; b < nb; ++b) H(s * nb + b, s * nb + b) += o.move_suppression[s] * o.move_suppression[s];
+  input_weight_terms(o.input_weight, u_prev, j.data(), nb, Pe, H, rhs.col(ny_));
   const Eigen::MatrixXd x = H.ldlt().solve(rhs);
   Eigen::MatrixXd shares(nu_, ny_ + 1);
   for (int s = 0; s < nu_; ++s) shares.row(s) = x.row(s * nb);

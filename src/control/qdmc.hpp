@@ -231,6 +231,9 @@ class QdmcSolver {
                          const Eigen::Ref<const Eigen::VectorXd>& u_prev);
   void to_absolute(const QdmcObjectives& o, const Eigen::Ref<const Eigen::VectorXd>& u_prev);
   void add_input_weight(const QdmcObjectives& o, const Eigen::Ref<const Eigen::VectorXd>& u_prev);
+  static void input_weight_terms(const Eigen::Ref<const Eigen::VectorXd>& rho,
+                                 const Eigen::Ref<const Eigen::VectorXd>& u_prev, const int* j, int nb, int Pe,
+                                 Eigen::Ref<Eigen::MatrixXd> H, Eigen::Ref<Eigen::VectorXd> g);
   void weighted_rows(const QdmcObjectives& o, const Eigen::Ref<const Eigen::MatrixXd>& S,
                      const Eigen::Ref<const Eigen::MatrixXd>& y_free, int P, Eigen::Ref<Eigen::MatrixXd> A,
                      Eigen::Ref<Eigen::VectorXd> e) const;
