@@ -414,6 +414,10 @@ def main(argv):
             print("swing_report.py: %s holds no runs/0 (a `biped simulate` file)" % args[0], file=sys.stderr)
             return 2
         run = f["runs/0"]
+        if "steps" not in run:
+            print("swing_report.py: %s holds no /runs/0/steps (the step records of a walk, "
+                  "controller.type qdmc)" % args[0], file=sys.stderr)
+            return 2
         if forces and not all(k in run for k in ("q", "com", "grf")):
             print("swing_report.py: --forces needs /runs/0/q, com and grf", file=sys.stderr)
             return 2

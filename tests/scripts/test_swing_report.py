@@ -186,6 +186,15 @@ with tempfile.TemporaryDirectory() as tmp:
     for bad in ([bare, "--forces"], [fpath, "--forces", "--push-off"]):
         r = subprocess.run([sys.executable, script, *bad], capture_output=True, text=True)
         assert r.returncode == 2, (bad, r.returncode, r.stderr)
+    # a file with q, com and grf but no step records (a run without the walking controller):
+    # a clear error in every mode, not a traceback
+    stepless = os.path.join(tmp, "stepless.h5")
+    with h5py.File(stepless, "w") as f:
+        for k in ("time", "q", "com", "grf"):
+            f["runs/0/" + k] = np.zeros((3, 2))
+    for extra in ([], ["--forces"], ["--push-off"]):
+        r = subprocess.run([sys.executable, script, stepless, *extra], capture_output=True, text=True)
+        assert r.returncode == 2 and "steps" in r.stderr and "Traceback" not in r.stderr, (extra, r.stderr)
 
     # A real walk: one row per landed step, T as the step records give it.
     out = os.path.join(tmp, "walk.h5")
