@@ -51,6 +51,13 @@ the rate of the body's angular momentum about its own CoM (the ground's force no
 along the ankle–CoM line: the swing leg's and the trunk's rotation). Each integrated over the
 single support / m gives its share of dvx (pend, ankle, spin: m/s, they sum to dvx); and
 Fy/mg, the mean vertical force over the body weight. App. B's pendulum has only the first.
+The centroidal moment pivot (CMP, Herr & Popovic 2008, J. Exp. Biol. 211: 467), where the
+line through the CoM along the ground's force meets the ground, over the samples that bear a
+fifth of the body weight or more: its mean distance ahead of the stance ankle (CMP-ank, m),
+the fraction of those samples with it outside the stance foot (heel to ball; CMP out) and
+the farthest it lies outside (out max, m). It is the CoP where the body's angular momentum
+about its CoM does not change; App. B's pendulum has it at the ankle, and in human walking
+it stays within the foot.
 Columns: T, the swing; SS, the single support integrated (shorter where the swing foot
 scuffs); the CoM's speed at its start and end (vx SS0, vx SS1); a swing whose foot never
 leaves the ground is left out. With --model MODEL.json (`biped model CONFIG --json` of the
@@ -235,6 +242,7 @@ def force_splits(run, np, model=None):
         F = grf[m].sum(axis=1)
         Ma = np.zeros(m.sum())
         Lc = np.zeros(m.sum())
+        foot_x = {}
         for side in (0, 1):
             # the contact points from each foot's ankle and angle (foot frame: x forward, y up)
             sx = q[m, 0] + g["thigh"] * np.sin(q[m, 3 + 3 * side]) + g["shank"] * np.sin(q[m, 4 + 3 * side])
@@ -245,10 +253,20 @@ def force_splits(run, np, model=None):
                 rx = sx + np.cos(phi) * px - np.sin(phi) * py
                 ry = sy + np.sin(phi) * px + np.cos(phi) * py
                 fx, fy = grf[m, 2 * side + k, 0], grf[m, 2 * side + k, 1]
+                foot_x[(side, name)] = rx
                 Ma += (rx - ax) * fy - (ry - ay) * fx
                 Lc += (rx - c[m, 0]) * fy - (ry - c[m, 1]) * fx
         h = c[m, 1] - ay
         tm = t[m]
+        # the centroidal moment pivot (Herr & Popovic 2008): where the line through the CoM
+        # along the ground's force meets the ground (y = slope x), where it bears at least a
+        # fifth of the body weight (the CMP of a near-flight is meaningless)
+        bears = F[:, 1] > 0.2 * mass * g["gravity"]
+        r = g["slope"]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = (r * c[m, 0] - c[m, 1]) / (F[:, 1] - r * F[:, 0])
+            cmp = np.where(bears, c[m, 0] + s * F[:, 0], np.nan)
+        outside = np.maximum(foot_x[(st, "heel")] - cmp, 0.0) + np.maximum(cmp - foot_x[(st, "ball")], 0.0)
         integral = lambda y: float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(tm)) / mass)
         out.append({
             "step": i + 1, "swing_side": "left" if swing_side else "right", "T_actual_s": t1 - t0,
@@ -259,6 +277,9 @@ def force_splits(run, np, model=None):
             "dvx_ankle_m_per_s": integral(-Ma / h),
             "dvx_spin_m_per_s": integral(Lc / h),
             "fy_over_body_weight": float(F[:, 1].mean() / (mass * g["gravity"])),
+            "cmp_ahead_of_ankle_m": float(np.mean((cmp - ax)[bears])) if bears.any() else float("nan"),
+            "cmp_outside_foot_fraction": float(np.mean(outside[bears] > 0.0)) if bears.any() else float("nan"),
+            "cmp_outside_foot_max_m": float(np.max(outside[bears])) if bears.any() else float("nan"),
         })
         if L is not None:
             # the body's angular momentum about its CoM, its change over the single support by
@@ -278,6 +299,8 @@ FORCE_COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("single_support_s", "SS (s)",
                  ("com_vx_toe_off_m_per_s", "vx SS0", "%.2f"), ("com_vx_end_m_per_s", "vx SS1", "%.2f"), ("dvx_m_per_s", "dvx", "%+.3f"),
                  ("dvx_pendulum_m_per_s", "pend", "%+.3f"), ("dvx_ankle_m_per_s", "ankle", "%+.3f"),
                  ("dvx_spin_m_per_s", "spin", "%+.3f"), ("fy_over_body_weight", "Fy/mg", "%.3f"),
+                 ("cmp_ahead_of_ankle_m", "CMP-ank", "%+.3f"), ("cmp_outside_foot_fraction", "CMP out", "%.2f"),
+                 ("cmp_outside_foot_max_m", "out max", "%.3f"),
                  ("dL_trunk", "dL trunk", "%+.2f"), ("dL_swing_leg", "dL swing", "%+.2f"),
                  ("dL_stance_leg", "dL stance", "%+.2f"), ("dL_total", "dL", "%+.2f"),
                  ("ground_angular_impulse", "ground", "%+.2f")]

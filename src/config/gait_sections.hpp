@@ -41,6 +41,7 @@ inline Unit output_unit(const gait::OutputSpec& o) {
     case gait::Quantity::kNormalForce: return Unit::kN;
     case gait::Quantity::kPointHeight:
     case gait::Quantity::kCenterOfPressure: return Unit::kM;
+    case gait::Quantity::kAngularMomentum: return Unit::kKgM2PerS;
   }
   return Unit::kNone;
 }
@@ -66,13 +67,13 @@ void visit(V& v, gait::Objective& o) {
     if ((words[i] == "reconstructed" && o.reconstructed) || (words[i] == "trunk" && o.trunk_reference))
       word = static_cast<int>(i);
   v.number_or_word("reference", o.reference, word, words, output_unit(o.output), Range::any(),
-                   "y_ref in the output's unit (deg for angles, m/s, N, m), or reconstructed (App. B: "
+                   "y_ref in the output's unit (deg for angles, deg/s for rates, m/s, N, m, kg m²/s), or reconstructed (App. B: "
                    "swing_thigh_angle, com_velocity_x) or trunk (gait.trunk_angle)");
   v.on_load([&] {
     o.reconstructed = word >= 0 && words[static_cast<std::size_t>(word)] == "reconstructed";
     o.trunk_reference = word >= 0 && words[static_cast<std::size_t>(word)] == "trunk";
   });
-  v.field("weight", o.weight, Unit::kNone, Range::non_negative(1e9), "γ, per SI unit of the output (rad, m/s, N, m)");
+  v.field("weight", o.weight, Unit::kNone, Range::non_negative(1e9), "γ, per SI unit of the output (rad, rad/s, m/s, N, m, kg m²/s)");
   v.choice("type", o.end_point,
            Choices<bool>{{"end_point", true, "at the phase's end"}, {"continuous", false, "at every sample"}},
            "objective type");

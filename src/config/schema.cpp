@@ -28,6 +28,7 @@ const char* unit_symbol(Unit u) {
     case Unit::kN: return "N";
     case Unit::kNm: return "N m";
     case Unit::kRadPerS: return "rad/s";
+    case Unit::kKgM2PerS: return "kg m²/s";
   }
   return "";
 }

@@ -32,6 +32,7 @@ enum class Unit {
   kN,           // N
   kNm,          // N m
   kRadPerS,     // rad/s
+  kKgM2PerS,    // kg m²/s (angular momentum)
 };
 
 const char* unit_symbol(Unit u);  // "kg", "N m/rad", "deg", ...; "" for kNone

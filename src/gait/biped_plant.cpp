@@ -47,6 +47,10 @@ double BipedPlant::output_value(const model::Model& m, const ResolvedOutput& o, 
       const model::VecQd qd = s.x.tail<kNq>();
       return model::com_velocity(m, q, qd).x();
     }
+    case Quantity::kAngularMomentum: {
+      const model::VecQd qd = s.x.tail<kNq>();
+      return model::angular_momentum_about_com(m, q, qd);
+    }
     case Quantity::kComRadialVelocity: {
       // r = CoM − ankle (the foot segment's origin); ṙ·r/|r|, the ankle's velocity that of the
       // foot's origin (model::point_jacobian, offset 0)

@@ -31,6 +31,10 @@ bool parse_output_name(const std::string& name, OutputSpec& out) {
     out.quantity = Quantity::kComVelocityX;
     return true;
   }
+  if (name == "angular_momentum") {
+    out.quantity = Quantity::kAngularMomentum;
+    return true;
+  }
   static const std::pair<const char*, LegRole> roles[] = {
       {"swing_", LegRole::kSwing}, {"stance_", LegRole::kStance}, {"front_", LegRole::kFront},
       {"back_", LegRole::kBack},   {"right_", LegRole::kRight},   {"left_", LegRole::kLeft}};
@@ -64,7 +68,7 @@ bool parse_output_name(const std::string& name, OutputSpec& out) {
 }
 
 std::string output_name_help() {
-  return "trunk_angle, trunk_rate, com_velocity_x, or <leg>_<what> with <leg> one of swing, stance, front, back, "
+  return "trunk_angle, trunk_rate, com_velocity_x, angular_momentum, or <leg>_<what> with <leg> one of swing, stance, front, back, "
          "right, left and <what> one of hip_flexion, knee_flexion, ankle_dorsiflexion, thigh_angle, "
          "shank_angle, foot_angle, thigh_rate, shank_rate, foot_rate, hip_rate, knee_rate, ankle_rate, "
          "heel_normal_force, "
@@ -104,6 +108,7 @@ ResolvedOutput resolve(const OutputSpec& o, const Roles& roles) {
       r.scale = kRadToDeg;
       break;
     case Quantity::kComVelocityX:
+    case Quantity::kAngularMomentum:
       break;
     case Quantity::kNormalForce:
     case Quantity::kPointHeight:

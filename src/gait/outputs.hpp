@@ -20,6 +20,9 @@
 //   point velocity     m/s   a contact point's velocity along the ground, forward +
 //                            (<leg>_heel_velocity, _ball_velocity)
 //   centre of pressure m     a foot's CoP ahead of its ankle, along the ground (kCenterOfPressure)
+//   angular momentum   kg m²/s  the whole body's about its own CoM (kAngularMomentum,
+//                            "angular_momentum"), counter-clockwise + (x forward, y up: the
+//                            sense of a leg swinging forward, of the trunk leaning back)
 // In terms of types.hpp: hip flexion = θ_hip, knee flexion = −θ_knee, ankle dorsiflexion =
 // θ_ankle; thigh/shank/foot angle = φ, trunk forward lean = −φ_trunk.
 //
@@ -46,9 +49,13 @@ namespace biped::gait {
 // ankle's moment is about this distance times the body weight (foot mass neglected): a
 // CoP under the ankle is a flat, passive stance foot (the paper's), one at the ball a foot
 // pushing off.
+// kAngularMomentum: model::angular_momentum_about_com. App. B's pendulum is a point mass, so
+// it has none; where the body's changes, the ground's force is not aimed at the CoM and the
+// CoM's speed changes by more than the pendulum's (README "Where the swing's speed goes").
+// Humans keep it small over the whole cycle (Herr & Popovic 2008, J. Exp. Biol. 211: 467).
 enum class Quantity {
   kJointFlexion, kSegmentAngle, kComVelocityX, kNormalForce, kPointHeight, kComRadialVelocity,
-  kSegmentRate, kPointVelocityX, kCenterOfPressure, kJointRate
+  kSegmentRate, kPointVelocityX, kCenterOfPressure, kJointRate, kAngularMomentum
 };
 enum class LegRole { kNone, kSwing, kStance, kFront, kBack, kRight, kLeft };
 

@@ -65,6 +65,29 @@ Eigen::Vector2d com_velocity(const Model& model, const VecQd& q, const VecQd& qd
   return linear_momentum(model, q, qd) / model.body.total_mass_kg();
 }
 
+double angular_momentum_about_com(const Model& model, const VecQd& q, const VecQd& qd) {
+  const auto k = kinematics(model.body, q);
+  std::array<PointJacobian<double>, kNumSegments> seg;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero(), vc = Eigen::Vector2d::Zero();
+  double m = 0.0;
+  for (int i = 0; i < kNumSegments; ++i) {
+    const auto& sp = model.body.segment[i];
+    seg[i] = point_jacobian(model.body, k, qd, i, sp.com_local_m);
+    c += sp.mass_kg * seg[i].p;
+    vc += sp.mass_kg * seg[i].v;
+    m += sp.mass_kg;
+  }
+  c /= m;
+  vc /= m;
+  double L = 0.0;
+  for (int i = 0; i < kNumSegments; ++i) {
+    const auto& sp = model.body.segment[i];
+    const Eigen::Vector2d d = seg[i].p - c, dv = seg[i].v - vc;
+    L += sp.inertia_kgm2 * qd[angle_coord(i)] + sp.mass_kg * (d.x() * dv.y() - d.y() * dv.x());
+  }
+  return L;
+}
+
 static const Vec2d& contact_local(const BodyParams& b, int c) {
   return (c == kHeelR || c == kHeelL) ? b.foot.heel_local_m : b.foot.ball_local_m;
 }

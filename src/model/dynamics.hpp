@@ -224,6 +224,12 @@ Eigen::Vector2d com_position(const Model& model, const VecQd& q);
 Eigen::Vector2d com_velocity(const Model& model, const VecQd& q, const VecQd& qd);
 // Linear momentum Σ m v_com.
 Eigen::Vector2d linear_momentum(const Model& model, const VecQd& q, const VecQd& qd);
+// The whole body's angular momentum about its own centre of mass, kg m²/s:
+//   L_c = Σ_i [ I_i φ̇_i + m_i (p_i − c) × (v_i − v_c) ],
+// p_i, v_i segment i's centre of mass, c, v_c the body's; counter-clockwise + (x forward, y
+// up): the sense in which the leg segments' angles grow (a leg swinging forward) and the
+// trunk leans back. Its rate is the ground forces' moment about c (gravity has none).
+double angular_momentum_about_com(const Model& model, const VecQd& q, const VecQd& qd);
 // World position and velocity of a contact point, and of the named landmarks.
 Eigen::Vector2d contact_point_position(const Model& model, const VecQd& q, int contact);
 Eigen::Vector2d contact_point_velocity(const Model& model, const VecQd& q, const VecQd& qd, int contact);

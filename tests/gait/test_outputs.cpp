@@ -65,6 +65,32 @@ TEST(GaitOutputs, RadialVelocityNameResolvesByRole) {
   EXPECT_NE(gait::output_name_help().find("com_radial_velocity"), std::string::npos);
 }
 
+// angular_momentum: the whole body's about its CoM (model::angular_momentum_about_com, whose
+// physics PlantMomentum.AngularMomentumAboutTheComConservedInFlight tests), in kg m²/s as it
+// is, with no leg and no unit conversion.
+TEST(GaitOutputs, AngularMomentumIsTheBodysAboutItsCom) {
+  gait::OutputSpec spec;
+  ASSERT_TRUE(gait::parse_output_name("angular_momentum", spec));
+  EXPECT_EQ(spec.quantity, gait::Quantity::kAngularMomentum);
+  EXPECT_FALSE(gait::parse_output_name("swing_angular_momentum", spec));
+  EXPECT_NE(gait::output_name_help().find("angular_momentum"), std::string::npos);
+  ASSERT_TRUE(gait::parse_output_name("angular_momentum", spec));
+  const model::Model m = model::default_model();
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 5; ++trial) {
+    model::VecQd q, qd;
+    random_state(rng, 0.2, q, qd);
+    const plant::PlantState s = plant::make_state(m, q, qd);
+    for (bool double_support : {false, true}) {
+      gait::Roles roles;
+      roles.double_support = double_support;
+      const double y = gait::BipedPlant::output_value(m, gait::resolve(spec, roles), s);
+      EXPECT_EQ(y, model::angular_momentum_about_com(m, q, qd));
+      EXPECT_GT(std::fabs(y), 1e-3);
+    }
+  }
+}
+
 TEST(GaitOutputs, RatesAreTheTimeDerivativesOfAnglesAndPointPositions) {
   // <leg>_thigh/shank/foot_rate = d/dt of the segment angle output; <leg>_hip/knee/ankle_rate =
   // d/dt of the joint flexion output; <leg>_heel/ball_velocity =

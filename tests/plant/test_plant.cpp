@@ -120,6 +120,50 @@ TEST(PlantMomentum, LinearMomentumConservedWithoutGravity) {
   }
 }
 
+// In the air the only external force is gravity, which has no moment about the centre of
+// mass: the body's angular momentum about its CoM stays what it was, whatever the joints'
+// torques, springs, dampers and stops (all internal) do, while the segments trade theirs.
+TEST(PlantMomentum, AngularMomentumAboutTheComConservedInFlight) {
+  model::Model m = model::default_model();
+  m.contact.enabled = false;
+  plant::IntegratorSettings st;
+  st.relative_tolerance = 1e-10;
+  st.absolute_tolerance = 1e-12;
+  plant::Plant p(m, st);
+  plant::PlantState s = tumbling_state(m, 11);
+  model::PlantInput in;
+  for (int j = 0; j < model::kNumJoints; ++j) in.torque_Nm[j] = 20.0 * (j % 3 == 0 ? 1.0 : -0.5) * (j < 3 ? 1 : -1);
+  const double L0 = model::angular_momentum_about_com(m, s.x.head<kNq>(), s.x.tail<kNq>());
+  const double trunk0 = m.body.segment[model::kTrunk].inertia_kgm2 * s.x[kNq + model::kPhiTrunk];
+  double trunk_change = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    ASSERT_EQ(p.advance(s, in, 0.01).status, plant::AdvanceStatus::kOk);
+    const double Lk = model::angular_momentum_about_com(m, s.x.head<kNq>(), s.x.tail<kNq>());
+    EXPECT_NEAR(Lk, L0, 1e-6 * (1.0 + std::fabs(L0))) << "t = " << s.t_s;
+    trunk_change = std::fmax(trunk_change, std::fabs(m.body.segment[model::kTrunk].inertia_kgm2 *
+                                                         s.x[kNq + model::kPhiTrunk] - trunk0));
+  }
+  EXPECT_GT(trunk_change, 0.5);  // the trunk's own spin does change: the segments trade
+  EXPECT_GT(std::fabs(L0), 1.0);
+  // Its sign and size on a rigid rotation: every segment angle at rate ω (counter-clockwise),
+  // the hip moving as it likes: L = ω Σ (I_i + m_i |p_i − c|²), whatever the translation.
+  const model::VecQd q = model::standing_posture(m, 0.0);
+  model::VecQd qd = model::VecQd::Zero();
+  for (int i = model::kPhiTrunk; i < kNq; ++i) qd[i] = 2.0;
+  qd[model::kHipX] = 1.3;
+  qd[model::kHipY] = -0.4;
+  const Eigen::Vector2d c = model::com_position(m, q);
+  double inertia = 0.0;
+  const auto k = model::kinematics(m.body, q);
+  for (int i = 0; i < model::kNumSegments; ++i) {
+    const auto& sp = m.body.segment[i];
+    const Eigen::Vector2d pi = model::point_jacobian(m.body, k, model::VecQd::Zero().eval(), i, sp.com_local_m).p;
+    inertia += sp.inertia_kgm2 + sp.mass_kg * (pi - c).squaredNorm();
+  }
+  EXPECT_NEAR(model::angular_momentum_about_com(m, q, qd), 2.0 * inertia, 1e-9 * inertia);
+  EXPECT_GT(inertia, 10.0);  // about 80 kg × (0.5 m)²: the standing body about its CoM
+}
+
 // Quiet standing with the joints held stiff: after settling, the vertical ground reaction
 // forces carry body weight and each point's penetration follows the spring law F = K_gy d.
 TEST(PlantStanding, GroundReactionCarriesBodyWeight) {

@@ -179,6 +179,11 @@ with tempfile.TemporaryDirectory() as tmp:
     assert abs(a["dvx_spin_m_per_s"] - (Lc * span / 80.0)) < 1e-9, a
     assert abs(a["fy_over_body_weight"] - 700.0 / (80.0 * 9.81)) < 1e-12, a
     assert abs(a["dvx_m_per_s"] - (a["com_vx_end_m_per_s"] - a["com_vx_toe_off_m_per_s"])) < 1e-9, a
+    # the CMP: the line from the CoM (0.1, 1.0) along (-50, 700) meets y = 0 at 0.1 + 50/700,
+    # 0.0065 m past the ball (0.1649) at every sample
+    assert abs(a["cmp_ahead_of_ankle_m"] - (0.1 + 50.0 / 700.0)) < 1e-12, a
+    assert a["cmp_outside_foot_fraction"] == 1.0, a
+    assert abs(a["cmp_outside_foot_max_m"] - (0.1 + 50.0 / 700.0 - 0.1649)) < 1e-12, a
     # a file without q, com or grf, and --forces with --push-off: usage errors
     bare = os.path.join(tmp, "bare.h5")
     with h5py.File(bare, "w") as f:
