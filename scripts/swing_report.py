@@ -35,7 +35,11 @@ joints a torque limit holds, and whether it launches the body upward. Then what 
 swing's start: the front foot's angle at heel contact (deg, toe up +), the CoM's horizontal
 travel over the double support, the front ankle's own move forward as that foot turns flat
 about its heel, and the CoM ahead (+) of the front ankle at toe-off (= the next swing's
-CoM-ank).
+CoM-ank). And, as --forces does for a swing, the CoM's change of speed over the double
+support (dvx, the ground's horizontal impulse / m) split by moments about the CoM itself
+(an identity: c_y F_x = Σ (c_x − r_i,x) F_i,y + Σ r_i,y F_i,x + L'_c, r_i the contact points,
+c_y the CoM's height): lean, the feet's force aimed at the CoM (the body leaning over its
+feet), and spin, the rate of the body's angular momentum about its CoM (dvx = lean + spin).
 
 --forces: per swing instead, where the CoM's horizontal speed goes. The ground's horizontal
 force, integrated over the swing and divided by the body mass, is the CoM's change of speed
@@ -92,6 +96,29 @@ def ankles(run, np):
     q = run["q"][:]
     return [q[:, 0] + g["thigh"] * np.sin(q[:, 3 + 3 * side]) + g["shank"] * np.sin(q[:, 4 + 3 * side])
             for side in (0, 1)]
+
+
+def file_geometry(run):
+    """The body geometry of the walk's resolved config (plot_gait.py's reading of it)."""
+    import plot_gait
+    text = run.file.attrs.get("config_yaml", "")
+    text = text.decode() if isinstance(text, bytes) else str(text)
+    return plot_gait.geometry_from(plot_gait.parse_config(text))
+
+
+def contact_points(q, g, np):
+    """{(side, "heel" | "ball"): (x, y)} per row of q (side 0 right, 1 left), from each foot's
+    ankle and angle (foot frame: x forward, y up), and {side: (ankle x, ankle y)}."""
+    points, ankle = {}, {}
+    for side in (0, 1):
+        sx = q[:, 0] + g["thigh"] * np.sin(q[:, 3 + 3 * side]) + g["shank"] * np.sin(q[:, 4 + 3 * side])
+        sy = q[:, 1] - g["thigh"] * np.cos(q[:, 3 + 3 * side]) - g["shank"] * np.cos(q[:, 4 + 3 * side])
+        ankle[side] = (sx, sy)
+        phi = q[:, 5 + 3 * side]
+        for name in ("heel", "ball"):
+            px, py = g[name]
+            points[(side, name)] = (sx + np.cos(phi) * px - np.sin(phi) * py, sy + np.sin(phi) * px + np.cos(phi) * py)
+    return points, ankle
 
 
 def swings(run, np):
@@ -205,10 +232,7 @@ def force_splits(run, np, model=None):
     """One dict per swing that ended: the CoM's horizontal change of speed split by the
     ground's force into the pendulum's, the ankle's and the spin's shares (--forces); with
     `model`, also the change of each part's angular momentum about the CoM over it."""
-    import plot_gait
-    text = run.file.attrs.get("config_yaml", "")
-    text = text.decode() if isinstance(text, bytes) else str(text)
-    g = plot_gait.geometry_from(plot_gait.parse_config(text))
+    g = file_geometry(run)
     t = run["time"][:]
     q = run["q"][:]
     c = run["com"][:]
@@ -237,23 +261,15 @@ def force_splits(run, np, model=None):
         m[window[start:stop]] = True
         if m.sum() < 2:
             continue
-        ax = q[m, 0] + g["thigh"] * np.sin(q[m, 3 + 3 * st]) + g["shank"] * np.sin(q[m, 4 + 3 * st])
-        ay = q[m, 1] - g["thigh"] * np.cos(q[m, 3 + 3 * st]) - g["shank"] * np.cos(q[m, 4 + 3 * st])
+        points, ankle = contact_points(q[m], g, np)
+        ax, ay = ankle[st]
         F = grf[m].sum(axis=1)
         Ma = np.zeros(m.sum())
         Lc = np.zeros(m.sum())
-        foot_x = {}
         for side in (0, 1):
-            # the contact points from each foot's ankle and angle (foot frame: x forward, y up)
-            sx = q[m, 0] + g["thigh"] * np.sin(q[m, 3 + 3 * side]) + g["shank"] * np.sin(q[m, 4 + 3 * side])
-            sy = q[m, 1] - g["thigh"] * np.cos(q[m, 3 + 3 * side]) - g["shank"] * np.cos(q[m, 4 + 3 * side])
-            phi = q[m, 5 + 3 * side]
             for k, name in enumerate(("heel", "ball")):
-                px, py = g[name]
-                rx = sx + np.cos(phi) * px - np.sin(phi) * py
-                ry = sy + np.sin(phi) * px + np.cos(phi) * py
+                rx, ry = points[(side, name)]
                 fx, fy = grf[m, 2 * side + k, 0], grf[m, 2 * side + k, 1]
-                foot_x[(side, name)] = rx
                 Ma += (rx - ax) * fy - (ry - ay) * fx
                 Lc += (rx - c[m, 0]) * fy - (ry - c[m, 1]) * fx
         h = c[m, 1] - ay
@@ -266,7 +282,7 @@ def force_splits(run, np, model=None):
         with np.errstate(divide="ignore", invalid="ignore"):
             s = (r * c[m, 0] - c[m, 1]) / (F[:, 1] - r * F[:, 0])
             cmp = np.where(bears, c[m, 0] + s * F[:, 0], np.nan)
-        outside = np.maximum(foot_x[(st, "heel")] - cmp, 0.0) + np.maximum(cmp - foot_x[(st, "ball")], 0.0)
+        outside = np.maximum(points[(st, "heel")][0] - cmp, 0.0) + np.maximum(cmp - points[(st, "ball")][0], 0.0)
         integral = lambda y: float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(tm)) / mass)
         out.append({
             "step": i + 1, "swing_side": "left" if swing_side else "right", "T_actual_s": t1 - t0,
@@ -317,6 +333,8 @@ def push_offs(run, np):
     ankle_x = ankles(run, np)
     com_x = run["com"][:, 0] if "com" in run else None
     foot_angle = run["q"][:] if "q" in run else None
+    com = run["com"][:] if "com" in run else None
+    g = file_geometry(run) if foot_angle is not None else None
     steps = run["steps"]
     out = []
     for i in range(len(steps["t_heel_contact"])):
@@ -338,6 +356,24 @@ def push_offs(run, np):
             for role, side in (("back", 1 - front), ("front", front)):
                 fy = grf[m, 2 * side, 1] + grf[m, 2 * side + 1, 1]
                 row["%s_vertical_impulse_Ns" % role] = float(np.sum(0.5 * (fy[1:] + fy[:-1]) * np.diff(tm)))
+            if com is not None and foot_angle is not None:
+                # the CoM's change of speed split about the CoM itself (an identity, as --forces):
+                # c_y F_x = Σ (c_x − r_ix) F_iy + Σ r_iy F_ix + L'_c, the force aimed from the
+                # feet at the CoM (lean) and the body's spin about its CoM (spin)
+                points, _ = contact_points(foot_angle[m], g, np)
+                c = com[m]
+                lean = np.zeros(m.sum())
+                Lc = np.zeros(m.sum())
+                for side in (0, 1):
+                    for k, name in enumerate(("heel", "ball")):
+                        rx, ry = points[(side, name)]
+                        fx, fy = grf[m, 2 * side + k, 0], grf[m, 2 * side + k, 1]
+                        lean += (c[:, 0] - rx) * fy + ry * fx
+                        Lc += (rx - c[:, 0]) * fy - (ry - c[:, 1]) * fx
+                integral = lambda y: float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(tm)) / g["mass"])
+                row["dvx_m_per_s"] = integral(grf[m, :, 0].sum(axis=1))
+                row["dvx_lean_m_per_s"] = integral(lean / c[:, 1])
+                row["dvx_spin_m_per_s"] = integral(Lc / c[:, 1])
         if angle is not None:
             row["front_knee_flexion_mean_deg"] = float(-np.degrees(angle[m, 3 * front + 1]).mean())
         if ankle_x is not None and com_x is not None:
@@ -366,7 +402,8 @@ PUSH_OFF_COLUMNS = [("duration_s", "DS (s)", "%.3f"), ("com_vx_start_m_per_s", "
     ("%s_%s_mean_Nm" % (role, name), "%s %s" % (role[0], name), "%.1f")
     for role in ("back", "front") for name in JOINTS] + [
     ("front_foot_angle_hc_deg", "foot HC°", "%.1f"), ("com_travel_m", "CoM dx", "%.3f"),
-    ("front_ankle_shift_m", "ank dx", "%+.3f"), ("com_ahead_of_front_ankle_toe_off_m", "CoM-ank", "%+.3f")]
+    ("front_ankle_shift_m", "ank dx", "%+.3f"), ("com_ahead_of_front_ankle_toe_off_m", "CoM-ank", "%+.3f"),
+    ("dvx_m_per_s", "dvx", "%+.3f"), ("dvx_lean_m_per_s", "lean", "%+.3f"), ("dvx_spin_m_per_s", "spin", "%+.3f")]
 
 COLUMNS = [("T_actual_s", "T (s)", "%.3f"), ("T_planned_s", "App. B T", "%.3f"),
            ("com_vx_toe_off_m_per_s", "vx TO", "%.2f"), ("com_vx_end_m_per_s", "vx end", "%.2f"),

@@ -146,6 +146,17 @@ with tempfile.TemporaryDirectory() as tmp:
     assert abs(p1["front_foot_angle_hc_deg"] - math.degrees(0.5)) < 1e-9, p1
     assert abs(p1["com_travel_m"] - 0.15) < 1e-9 and abs(p1["front_ankle_shift_m"] - 0.15) < 1e-9, p1
     assert abs(p1["com_ahead_of_front_ankle_toe_off_m"] + 0.2) < 1e-12, p1
+    # the speed split about the CoM: no horizontal force, so dvx = 0 and the lean's share is
+    # the spin's with the sign changed; the lean by hand: the CoM (0.2 m behind both ankles,
+    # 1 m up) against the left heel (500 N; the foot 0.5 rad toe-up until 0.75 s) and the
+    # right ball (300 N), / (80 kg x 1 m), trapezoid on the push-off's samples
+    tm = t[(t >= 0.7) & (t <= 0.85)]
+    phi = np.where(tm < 0.75, 0.5, 0.0)
+    heel = np.cos(phi) * -0.0631 - np.sin(phi) * -0.0741
+    lean = ((-0.2 - heel) * 500.0 + (-0.2 - 0.1649) * 300.0) / 80.0
+    lean = float(np.sum(0.5 * (lean[1:] + lean[:-1]) * np.diff(tm)))
+    assert p1["dvx_m_per_s"] == 0.0 and abs(p1["dvx_lean_m_per_s"] - lean) < 1e-12, (p1, lean)
+    assert abs(p1["dvx_spin_m_per_s"] + lean) < 1e-12 and lean < -0.02, (p1, lean)
 
     # --forces on a static synthetic stance: right leg vertical, its ankle at the origin
     # (hip at thigh + shank, plot_gait.py's default lengths), the CoM at (0.1, 1.0), the right
@@ -229,6 +240,13 @@ with tempfile.TemporaryDirectory() as tmp:
         errors.append(abs(row["dvx_m_per_s"] - (row["com_vx_end_m_per_s"] - row["com_vx_toe_off_m_per_s"])))
         assert 0.5 < row["fy_over_body_weight"] < 1.5, row
     assert max(errors) < 0.05 and sum(e < 0.01 for e in errors) >= len(errors) / 2, errors
+    # --push-off's split of the double support: the same identity (lean + spin = the ground's
+    # impulse / m) and the same momentum check on the CoM's change of speed over it
+    po = report(out, "--push-off", "--skip", "0")["push_offs"]
+    assert len(po) >= 1, po
+    for row in po:
+        assert abs(row["dvx_lean_m_per_s"] + row["dvx_spin_m_per_s"] - row["dvx_m_per_s"]) < 1e-12, row
+        assert abs(row["dvx_m_per_s"] - (row["com_vx_end_m_per_s"] - row["com_vx_start_m_per_s"])) < 0.05, row
     # --model: the body's angular momentum about its CoM from the segments (q, q̇, the model's
     # masses and inertias) changes over a single support by the ground's angular impulse about
     # the CoM (Euler's law), to the same sampling of impacts (the basic gait's 22: 0.0-2.1 of
