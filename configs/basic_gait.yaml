@@ -19,7 +19,16 @@ controller:
   # λ, Eq. 11b (not given by the paper). In double support the back leg's hip and knee get
   # 0.3: the paper's Table 2 has the back hip and knee doing half of the push-off's positive
   # work (17 + 17 of 71 J), which at λ = 1 never pays against the CoM-speed objective.
-  move_suppression: {hip: 1, knee: 1, ankle: 1, push_off_hip: 0.3, push_off_knee: 0.3, push_off_ankle: 0.2}
+  # Session 18: the stance hip 0.25 in the swing phase. It is the joint that holds the trunk
+  # up on the stance leg; at λ 1 the trunk's objective pushed with the swing hip instead, and
+  # the femur that push threw forward was braked by every joint, the stance ankle included
+  # (README "Which objective asks for a torque"). Of 1, 0.5, 0.3, 0.25, 0.2, 0.15 and 0.1
+  # over the 169 starts, 0.25 and 0.2 walk the most (139 each; 134 and 135 in the rounding-
+  # level variant, against 121 and 121 at 1; 0.15 112, 0.1 40); 0.25 with fewer flights, a
+  # smaller stride-to-stride change and further from the fall-off below 0.2 (README "The
+  # stance hip's λ"). The swing hip then does half its work, nearer the paper's nearly
+  # passive swing.
+  move_suppression: {hip: 1, knee: 1, ankle: 1, stance_hip: 0.25, push_off_hip: 0.3, push_off_knee: 0.3, push_off_ankle: 0.2}
   torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
   # App. B re-run from the current CoM state at every swing sample: the swing's end follows
   # the body instead of a clock set at toe-off (the femur reference, from S, is unchanged)

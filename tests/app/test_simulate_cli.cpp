@@ -137,12 +137,15 @@ TEST(SimulateCli, PassiveDropWritesTrajectoryAndCollapses) {
 // the JSON keys, and /runs/0/flights with the summary's attributes, all the same figures.
 // The passive-ankle walk with T and V_TO commanded (Sect. 3.2.2) has one: its first push-off
 // over the passive foot launches the body for 0.24 s (README "Reproduction"; until session 15
-// the passive-ankle walk with S and V_TO did, which no longer flies from its start).
+// the passive-ankle walk with S and V_TO did, which no longer flies from its start). With the
+// stance hip's λ at 1, the gait of sessions 15-17 (at the config's 0.25, session 18's, it
+// falls at 1.11 s without a flight).
 // Independently of the contact modes the flights are read from, the recorded ground reaction
 // force is zero at every sample inside a flight.
 TEST(SimulateCli, WalkReportsItsFlightPhasesAlike) {
   TempH5 out;
-  const std::string args = "simulate " + quote(config("passive_ankle_T_V.yaml")) + " -o " + quote(out.path);
+  const std::string args = "simulate " + quote(config("passive_ankle_T_V.yaml")) + " -o " + quote(out.path) +
+                           " --set controller.move_suppression.stance_hip=1";
   const Result text = run_biped(args);
   ASSERT_EQ(text.rc, 1) << text.err << text.out;  // it falls (README "Reproduction")
   EXPECT_NE(text.out.find("  flight phases   "), std::string::npos) << text.out;
@@ -176,7 +179,8 @@ TEST(SimulateCli, WalkReportsItsFlightPhasesAlike) {
 
   if (have_python()) {
     TempH5 out2;  // an existing output file is not overwritten
-    const Result p = run_biped("simulate " + quote(config("passive_ankle_T_V.yaml")) + " -o " + quote(out2.path) + " --json",
+    const Result p = run_biped("simulate " + quote(config("passive_ankle_T_V.yaml")) + " -o " + quote(out2.path) +
+                                   " --set controller.move_suppression.stance_hip=1 --json",
                                "/usr/bin/python3 -c 'import json,sys; d = json.load(sys.stdin); "
                                "print(d[\"flights\"], len(d[\"flights_detail\"]), "
                                "abs(sum(x[\"duration\"] for x in d[\"flights_detail\"]) - d[\"flight_time\"]) < 1e-12)'");

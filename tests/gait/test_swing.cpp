@@ -22,6 +22,7 @@ gait::WalkResult first_swing(const std::function<void(gait::ControllerSpec&)>& o
   c.initial.walking.stance_leg_angle_rad = 15.0 * M_PI / 180.0;
   c.controller.qdmc.swing_ends_at_rest = false;
   c.controller.qdmc.stance_force_limits = true;  // session 3's basic gait, where this was measured
+  c.controller.qdmc.stance_move_suppression[0] = std::nullopt;  // its stance hip: λ as the hips' (1)
   c.controller.qdmc.sample_time_s = 0.03;
   option(c.controller.qdmc);
   gait::WalkSettings ws;

@@ -287,7 +287,9 @@ TEST(GaitWalk, TorqueWeightMapsToJointsAsTheMoveSuppressionDoes) {
 
 // And in a walk: with ρ 0.2 on the stance ankle the plantarflexion that the swing otherwise
 // holds (README "Walking": about −40 N m over a swing) decays; measured over the third swing,
-// from its toe-off to its heel contact (−48.4 N m on average without, −3.4 with).
+// from its toe-off to its heel contact (−48.4 N m on average without, −3.4 with), on the gait
+// before session 18 (the stance hip's λ 1 as the hips'; at its 0.25 the third swing's brake
+// is −11.9 N m: the cheap stance hip holds the trunk and the ankle brakes less).
 TEST(GaitWalk, TorqueWeightOnTheStanceAnkleLetsItsTorqueDecay) {
   auto mean_stance_ankle = [](const gait::WalkResult& r) {
     const gait::StepRecord& s = r.steps.at(2);
@@ -302,8 +304,9 @@ TEST(GaitWalk, TorqueWeightOnTheStanceAnkleLetsItsTorqueDecay) {
     }
     return n > 0 ? sum / n : NAN;
   };
-  const gait::WalkResult off = first_steps(2.3);
-  const gait::WalkResult on = basic_walk([](config::RunConfig& c) { c.controller.qdmc.stance_torque_weight[2] = 0.2; }, 2.3);
+  auto lambda_1 = [](config::RunConfig& c) { c.controller.qdmc.stance_move_suppression[0] = std::nullopt; };
+  const gait::WalkResult off = basic_walk(lambda_1, 2.3);
+  const gait::WalkResult on = basic_walk([&](config::RunConfig& c) { lambda_1(c); c.controller.qdmc.stance_torque_weight[2] = 0.2; }, 2.3);
   ASSERT_GE(off.steps.size(), 3u);
   ASSERT_GE(on.steps.size(), 3u);
   ASSERT_GT(off.steps[2].t_heel_contact_s, 0.0);

@@ -241,12 +241,31 @@ with tempfile.TemporaryDirectory() as tmp:
         assert 0.5 < row["fy_over_body_weight"] < 1.5, row
     assert max(errors) < 0.05 and sum(e < 0.01 for e in errors) >= len(errors) / 2, errors
     # --push-off's split of the double support: the same identity (lean + spin = the ground's
-    # impulse / m) and the same momentum check on the CoM's change of speed over it
-    po = report(out, "--push-off", "--skip", "0")["push_offs"]
-    assert len(po) >= 1, po
+    # impulse / m), and the momentum check on the CoM's change of speed over it where the
+    # samples resolve the force. A double support can hold a contact impact shorter than a
+    # 1 ms sample (a toe slapping down: a one-sample spike of 4-38 kN in the basic gait), whose
+    # trapezoid impulse is then wrong by up to 0.23 m/s; where the horizontal force never jumps
+    # by two body weights between samples, the check holds to 0.02 (measured at most 0.016 over
+    # the basic gait's 21 double supports, 14-15 of them so resolved, sessions 17 and 18)
+    out5 = os.path.join(tmp, "walk5.h5")  # more double supports than the one-cycle walk's 3
+    r = subprocess.run([biped, "simulate", os.path.join(root, "configs", "basic_gait.yaml"), "-o", out5,
+                        "--set", "gait.cycles=5"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    po = report(out5, "--push-off", "--skip", "0")["push_offs"]
+    assert len(po) >= 8, po
+    with h5py.File(out5, "r") as f:
+        tt, fx = f["runs/0/time"][:], f["runs/0/grf"][:, :, 0].sum(axis=1)
+        s = f["runs/0/steps"]
+        windows = {i + 1: (a, b) for i, (a, b) in enumerate(zip(s["t_heel_contact"][:], s["t_next_toe_off"][:]))}
+    resolved = 0
     for row in po:
         assert abs(row["dvx_lean_m_per_s"] + row["dvx_spin_m_per_s"] - row["dvx_m_per_s"]) < 1e-12, row
-        assert abs(row["dvx_m_per_s"] - (row["com_vx_end_m_per_s"] - row["com_vx_start_m_per_s"])) < 0.05, row
+        a, b = windows[row["step"]]
+        w = (tt >= a) & (tt <= b)
+        if np.abs(np.diff(fx[w])).max() < 2 * 80.0 * 9.81:
+            resolved += 1
+            assert abs(row["dvx_m_per_s"] - (row["com_vx_end_m_per_s"] - row["com_vx_start_m_per_s"])) < 0.02, row
+    assert resolved >= 3, (resolved, po)
     # --model: the body's angular momentum about its CoM from the segments (q, q̇, the model's
     # masses and inertias) changes over a single support by the ground's angular impulse about
     # the CoM (Euler's law), to the same sampling of impacts (the basic gait's 22: 0.0-2.1 of

@@ -109,10 +109,11 @@ if run["status"] == "walked":
 # a push-off launch: the passive-ankle walk with T and V_TO commanded (README "Reproduction")
 # flies 0.24 s after its first push-off over the passive foot (session 15; until then the
 # passive-ankle walk with S and V_TO did, which no longer flies from this start); the run's
-# push_off_launch is that push-off's swing_report.py row
+# push_off_launch is that push-off's swing_report.py row; with the stance hip's λ at 1, the
+# gait of sessions 15-17 (at the config's 0.25, session 18's, it falls at 1.11 s without a flight)
 pa = os.path.join(root, "configs", "passive_ankle_T_V.yaml")
 r = subprocess.run([sys.executable, script, pa, "--speeds", "1.25", "--angles", "15", "--jobs", "1", "--json",
-                    "--biped", biped], capture_output=True, text=True)
+                    "--biped", biped, "--set", "controller.move_suppression.stance_hip=1"], capture_output=True, text=True)
 assert r.returncode == 0, r.stderr
 d = json.loads(r.stdout)
 run = d["runs"][0]
