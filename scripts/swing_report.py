@@ -121,6 +121,17 @@ def contact_points(q, g, np):
     return points, ankle
 
 
+def ground_moment(points, grf, px, py, np):
+    """Σ (r_i − p) × F_i over the four contact points (r_i from contact_points, F_i the rows
+    of /runs/0/grf), about the point p = (px, py) per sample, counter-clockwise +."""
+    moment = np.zeros(len(grf))
+    for side in (0, 1):
+        for k, name in enumerate(("heel", "ball")):
+            rx, ry = points[(side, name)]
+            moment += (rx - px) * grf[:, 2 * side + k, 1] - (ry - py) * grf[:, 2 * side + k, 0]
+    return moment
+
+
 def swings(run, np):
     """One dict per swing phase that ended (toe-off to heel contact / rest)."""
     t = run["time"][:]
@@ -264,14 +275,8 @@ def force_splits(run, np, model=None):
         points, ankle = contact_points(q[m], g, np)
         ax, ay = ankle[st]
         F = grf[m].sum(axis=1)
-        Ma = np.zeros(m.sum())
-        Lc = np.zeros(m.sum())
-        for side in (0, 1):
-            for k, name in enumerate(("heel", "ball")):
-                rx, ry = points[(side, name)]
-                fx, fy = grf[m, 2 * side + k, 0], grf[m, 2 * side + k, 1]
-                Ma += (rx - ax) * fy - (ry - ay) * fx
-                Lc += (rx - c[m, 0]) * fy - (ry - c[m, 1]) * fx
+        Ma = ground_moment(points, grf[m], ax, ay, np)
+        Lc = ground_moment(points, grf[m], c[m, 0], c[m, 1], np)
         h = c[m, 1] - ay
         tm = t[m]
         # the centroidal moment pivot (Herr & Popovic 2008): where the line through the CoM
@@ -360,16 +365,11 @@ def push_offs(run, np):
                 # the CoM's change of speed split about the CoM itself (an identity, as --forces):
                 # c_y F_x = Σ (c_x − r_ix) F_iy + Σ r_iy F_ix + L'_c, the force aimed from the
                 # feet at the CoM (lean) and the body's spin about its CoM (spin)
+                # (lean is minus the feet's moment about the point on the ground below the CoM)
                 points, _ = contact_points(foot_angle[m], g, np)
                 c = com[m]
-                lean = np.zeros(m.sum())
-                Lc = np.zeros(m.sum())
-                for side in (0, 1):
-                    for k, name in enumerate(("heel", "ball")):
-                        rx, ry = points[(side, name)]
-                        fx, fy = grf[m, 2 * side + k, 0], grf[m, 2 * side + k, 1]
-                        lean += (c[:, 0] - rx) * fy + ry * fx
-                        Lc += (rx - c[:, 0]) * fy - (ry - c[:, 1]) * fx
+                lean = -ground_moment(points, grf[m], c[:, 0], 0.0, np)
+                Lc = ground_moment(points, grf[m], c[:, 0], c[:, 1], np)
                 integral = lambda y: float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(tm)) / g["mass"])
                 row["dvx_m_per_s"] = integral(grf[m, :, 0].sum(axis=1))
                 row["dvx_lean_m_per_s"] = integral(lean / c[:, 1])
