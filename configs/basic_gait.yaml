@@ -6,8 +6,8 @@
 #   build/biped simulate configs/basic_gait.yaml --json
 #
 # Status (see README "Walking"): from this start the controller walks all 10 cycles, as it
-# does from 121 of 169 starts (1.1-1.4 m/s x 12-18 deg, scripts/walk_robustness.py; the closed
-# loop is chaotic, so one walk is one sample). The start is session 4's walking start
+# does from 139 of 169 starts (121 before session 18; 1.1-1.4 m/s x 12-18 deg,
+# scripts/walk_robustness.py; the closed loop is chaotic, so one walk is one sample). The start is session 4's walking start
 # (1.25 m/s x 15 deg, which the experiments keep) moved to 1.275 m/s in session 9: with the
 # thigh-rate objective 1.25 m/s walks in one of two rounding-level variants and falls after 7
 # steps in the other, and 1.275 is its nearest neighbour on the 169-start grid that walks in
@@ -24,10 +24,9 @@ controller:
   # the femur that push threw forward was braked by every joint, the stance ankle included
   # (README "Which objective asks for a torque"). Of 1, 0.5, 0.3, 0.25, 0.2, 0.15 and 0.1
   # over the 169 starts, 0.25 and 0.2 walk the most (139 each; 134 and 135 in the rounding-
-  # level variant, against 121 and 121 at 1; 0.15 112, 0.1 40); 0.25 with fewer flights, a
-  # smaller stride-to-stride change and further from the fall-off below 0.2 (README "The
-  # stance hip's λ"). The swing hip then does half its work, nearer the paper's nearly
-  # passive swing.
+  # level variant, against 121 and 121 at 1; 0.15 112, 0.1 40); 0.25 lies further from the
+  # fall-off below 0.2, with a smaller stride-to-stride change (README "The stance hip's
+  # λ"). The swing hip then does half its work, nearer the paper's nearly passive swing.
   move_suppression: {hip: 1, knee: 1, ankle: 1, stance_hip: 0.25, push_off_hip: 0.3, push_off_knee: 0.3, push_off_ankle: 0.2}
   torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
   # App. B re-run from the current CoM state at every swing sample: the swing's end follows
