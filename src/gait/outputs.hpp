@@ -50,8 +50,8 @@ namespace biped::gait {
 // CoP under the ankle is a flat, passive stance foot (the paper's), one at the ball a foot
 // pushing off.
 // kAngularMomentum: model::angular_momentum_about_com. App. B's pendulum is a point mass, so
-// it has none; where the body's changes, the ground's force is not aimed at the CoM and the
-// CoM's speed changes by more than the pendulum's (README "Where the swing's speed goes").
+// it has none; where the body's changes, the ground's force is not aimed at the CoM, and the
+// CoM's speed changes otherwise than the pendulum's (README "Where the swing's speed goes").
 // Humans keep it small over the whole cycle (Herr & Popovic 2008, J. Exp. Biol. 211: 467).
 enum class Quantity {
   kJointFlexion, kSegmentAngle, kComVelocityX, kNormalForce, kPointHeight, kComRadialVelocity,
