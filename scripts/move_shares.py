@@ -55,7 +55,7 @@ def parse_line(line):
 
 
 def phases_of(lines):
-    """Phases in order: dicts with kind, t0, names, the leg sides by role and the samples."""
+    """Phases in order: dicts with the stance flags, t0, the leg sides by role and the samples."""
     phases, cur, last_swing_leg = [], None, None
     for line in lines:
         rec = parse_line(line)
@@ -63,8 +63,7 @@ def phases_of(lines):
             continue
         t, stance, names, joints = rec
         ds = stance[0] and stance[1]
-        key = (ds, stance, tuple(names) if not ds else None)
-        if cur is None or cur["key"][:2] != key[:2]:
+        if cur is None or cur["stance"] != stance:  # a phase lasts as long as its stance feet
             if ds:
                 front = last_swing_leg if last_swing_leg is not None else 0
                 sides = {"front": front, "back": 1 - front}
@@ -72,8 +71,7 @@ def phases_of(lines):
                 st = 0 if stance[0] else 1
                 sides = {"stance": st, "swing": 1 - st}
                 last_swing_leg = 1 - st
-            cur = {"key": key, "kind": "double_support" if ds else "swing", "t0": t, "sides": sides,
-                   "names": list(names), "samples": []}
+            cur = {"stance": stance, "t0": t, "sides": sides, "samples": []}
             phases.append(cur)
         cur["samples"].append((names, joints))
     return phases

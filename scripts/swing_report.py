@@ -60,8 +60,8 @@ line through the CoM along the ground's force meets the ground, over the samples
 fifth of the body weight or more: its mean distance ahead of the stance ankle (CMP-ank, m),
 the fraction of those samples with it outside the stance foot (heel to ball; CMP out) and
 the farthest it lies outside (out max, m). It is the CoP where the body's angular momentum
-about its CoM does not change; App. B's pendulum has it at the ankle, and in human walking
-it stays within the foot.
+about its CoM does not change; App. B's pendulum has it at the ankle, and in Herr & Popovic's
+human subjects it never left the ground support base.
 Columns: T, the swing; SS, the single support integrated (shorter where the swing foot
 scuffs); the CoM's speed at its start and end (vx SS0, vx SS1); a swing whose foot never
 leaves the ground is left out. With --model MODEL.json (`biped model CONFIG --json` of the
@@ -84,18 +84,18 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 
+def trapezoid(y, t, np):
+    """The trapezoid rule's integral of y over the samples t."""
+    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
+
+
 def ankles(run, np):
     """(x of the right ankle, x of the left ankle) per sample, from q and the file's body
     geometry (plot_gait.py reads it from the resolved config); None without q."""
     if "q" not in run:
         return None
-    import plot_gait
-    text = run.file.attrs.get("config_yaml", "")
-    text = text.decode() if isinstance(text, bytes) else str(text)
-    g = plot_gait.geometry_from(plot_gait.parse_config(text))
-    q = run["q"][:]
-    return [q[:, 0] + g["thigh"] * np.sin(q[:, 3 + 3 * side]) + g["shank"] * np.sin(q[:, 4 + 3 * side])
-            for side in (0, 1)]
+    _, ankle = contact_points(run["q"][:], file_geometry(run), np)
+    return [ankle[side][0] for side in (0, 1)]
 
 
 def file_geometry(run):
@@ -160,10 +160,8 @@ def swings(run, np):
         m = (t >= t0) & (t < t1)
         if m.sum() < 2:
             continue
-        dt = np.diff(t[m])
         def work(moment):
-            p = moment[m, ankle] * rate[m, ankle]
-            return float(np.sum(0.5 * (p[1:] + p[:-1]) * dt))
+            return trapezoid(moment[m, ankle] * rate[m, ankle], t[m], np)
         out.append({
             "step": i + 1,
             "swing_side": "left" if swing_side else "right",
@@ -288,7 +286,7 @@ def force_splits(run, np, model=None):
             s = (r * c[m, 0] - c[m, 1]) / (F[:, 1] - r * F[:, 0])
             cmp = np.where(bears, c[m, 0] + s * F[:, 0], np.nan)
         outside = np.maximum(points[(st, "heel")][0] - cmp, 0.0) + np.maximum(cmp - points[(st, "ball")][0], 0.0)
-        integral = lambda y: float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(tm)) / mass)
+        integral = lambda y: trapezoid(y, tm, np) / mass
         out.append({
             "step": i + 1, "swing_side": "left" if swing_side else "right", "T_actual_s": t1 - t0,
             "single_support_s": float(tm[-1] - tm[0]),
@@ -312,7 +310,7 @@ def force_splits(run, np, model=None):
             for role, sfx in legs.items():
                 out[-1]["dL_%s_leg" % role] = change([p + "_" + sfx for p in ("thigh", "shank", "foot")])
             out[-1]["dL_total"] = change(list(L))
-            out[-1]["ground_angular_impulse"] = float(np.sum(0.5 * (Lc[1:] + Lc[:-1]) * np.diff(tm)))
+            out[-1]["ground_angular_impulse"] = trapezoid(Lc, tm, np)
     return out
 
 
@@ -336,9 +334,9 @@ def push_offs(run, np):
     grf = run["grf"][:] if "grf" in run else None
     angle = run["joint_angle"][:] if "joint_angle" in run else None
     ankle_x = ankles(run, np)
-    com_x = run["com"][:, 0] if "com" in run else None
     foot_angle = run["q"][:] if "q" in run else None
     com = run["com"][:] if "com" in run else None
+    com_x = com[:, 0] if com is not None else None
     g = file_geometry(run) if foot_angle is not None else None
     steps = run["steps"]
     out = []
@@ -360,7 +358,7 @@ def push_offs(run, np):
             tm = t[m]
             for role, side in (("back", 1 - front), ("front", front)):
                 fy = grf[m, 2 * side, 1] + grf[m, 2 * side + 1, 1]
-                row["%s_vertical_impulse_Ns" % role] = float(np.sum(0.5 * (fy[1:] + fy[:-1]) * np.diff(tm)))
+                row["%s_vertical_impulse_Ns" % role] = trapezoid(fy, tm, np)
             if com is not None and foot_angle is not None:
                 # the CoM's change of speed split about the CoM itself (an identity, as --forces):
                 # c_y F_x = Σ (c_x − r_ix) F_iy + Σ r_iy F_ix + L'_c, the force aimed from the
@@ -370,7 +368,7 @@ def push_offs(run, np):
                 c = com[m]
                 lean = -ground_moment(points, grf[m], c[:, 0], 0.0, np)
                 Lc = ground_moment(points, grf[m], c[:, 0], c[:, 1], np)
-                integral = lambda y: float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(tm)) / g["mass"])
+                integral = lambda y: trapezoid(y, tm, np) / g["mass"]
                 row["dvx_m_per_s"] = integral(grf[m, :, 0].sum(axis=1))
                 row["dvx_lean_m_per_s"] = integral(lean / c[:, 1])
                 row["dvx_spin_m_per_s"] = integral(Lc / c[:, 1])

@@ -142,7 +142,8 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
   rec.linear_growth_per_s = sr.linear_growth_per_s;
   rec.qp_square_root = sr.qdmc.square_root;
   rec.sample_status = static_cast<int>(sr.status);
-  if (std::getenv("BIPED_DEBUG")) {
+  if (const char* debug = std::getenv("BIPED_DEBUG")) {
+    const std::string level = debug;
     Eigen::VectorXd y(kMaxOutputs);
     I.plant.outputs(state, y);
     const auto pred = I.qdmc.predicted_outputs();
@@ -151,7 +152,7 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
     for (int r = 0; r < n; ++r)
       std::fprintf(stderr, " y%d=%.4f ref=%.2f free1=%.4f pred1=%.4f free_end=%.2f pred_end=%.2f;", r, y[r], p.objectives[r].reference,
                    yfree(r, 0), pred(r, 0), yfree(r, yfree.cols() - 1), pred(r, pred.cols() - 1));
-    if (std::string(std::getenv("BIPED_DEBUG")) == "2") {
+    if (level == "2") {
       // the whole plan: each output's predicted trajectory y* + AΔu over the horizon
       for (int r = 0; r < n; ++r) {
         std::fprintf(stderr, " PRED%d:", r);
@@ -161,7 +162,7 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
         std::fprintf(stderr, ";");
       }
     }
-    if (std::string(std::getenv("BIPED_DEBUG")) == "3" && sr.status == control::SampleStatus::Ok) {
+    if (level == "3" && sr.status == control::SampleStatus::Ok) {
       // each objective's share of this sample's move (Eq. 14 split, QdmcSolver::first_move_shares):
       // per actuated joint, the n objectives' shares, the input weight's, their sum, the QP's move
       const Eigen::MatrixXd sh = I.qdmc.solver().first_move_shares(I.obj, I.qdmc.step_response(),

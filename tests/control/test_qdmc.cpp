@@ -334,12 +334,6 @@ TEST(QdmcConstraints, SquareRootFactorGivesTheSameAnswer) {
     }
 }
 
-// QdmcObjectives::input_weight (not in the paper): ρ_s² Σ_i u_s(k+i)² over the horizon, with
-// u_s(k+i) = u_s(k−1) + Σ_{j_b ≤ i} Δu_{s,b}. Written out here from that definition, with the
-// independent block starts: L(i, b) = [j_b ≤ i], so Eq. 14 becomes
-// Δu = (AᵀΓᵀΓA + ΛᵀΛ + ρ²LᵀL)⁻¹ (AᵀΓᵀΓe − ρ²Lᵀ1 u(k−1)), per input s. Every case, both
-// variable formulations, structured and dense, and the square-root factor; one input left
-// unweighted. And what the weight does: the first move takes the inputs towards zero.
 // A random problem of case c with an input weight on every input but `unweighted`, and its
 // dense reference.
 struct WeightedProblem {
@@ -357,6 +351,12 @@ WeightedProblem weighted_problem(std::mt19937& rng, const Case& c, int unweighte
   return p;
 }
 
+// QdmcObjectives::input_weight (not in the paper): ρ_s² Σ_i u_s(k+i)² over the horizon, with
+// u_s(k+i) = u_s(k−1) + Σ_{j_b ≤ i} Δu_{s,b}. Written out here from that definition, with the
+// independent block starts: L(i, b) = [j_b ≤ i], so Eq. 14 becomes
+// Δu = (AᵀΓᵀΓA + ΛᵀΛ + ρ²LᵀL)⁻¹ (AᵀΓᵀΓe − ρ²Lᵀ1 u(k−1)), per input s. Every case, both
+// variable formulations, structured and dense, and the square-root factor; one input left
+// unweighted. And what the weight does: the first move takes the inputs towards zero.
 TEST(QdmcInputWeight, EqualsEq14WithTheInputsOwnWeight) {
   std::mt19937 rng(77);
   for (const Case& c : cases()) {
@@ -440,8 +440,7 @@ TEST(QdmcShares, SumToEq14AndEachIsTheMoveForItsErrorAlone) {
         QdmcObjectives alone = o;
         for (int r2 = 0; r2 < c.ny; ++r2)
           if (r2 != r) alone.y_ref.row(r2).head(Pe) = y_free.row(r2).head(Pe);
-        const VectorXd u0 = (r == c.ny) ? u_prev : VectorXd::Zero(c.nu);
-        if (r == c.ny) alone.y_ref.topLeftCorner(c.ny, Pe) = y_free.leftCols(Pe);
+        const VectorXd u0 = (r == c.ny) ? u_prev : VectorXd::Zero(c.nu);  // r == ny: no output's error
         ASSERT_EQ(solver.solve(alone, S, y_free, u0, c.P).status, QpStatus::Solved) << c.name;
         for (int s = 0; s < c.nu; ++s)
           EXPECT_NEAR(solver.u_next()(s) - u0(s), sh(s, r), 1e-9 * (1 + sh.norm()))
