@@ -18,6 +18,9 @@
 #                     the perturbed start it asks for is WalkStart.ConfigPerturbsTheRecordedStart)
 #   ScriptWalkRobustness  walk_robustness.py's Python around `biped simulate --set` starts
 #                     (49 s under ASan; the CLI's runs with --set are SimulateCli.*)
+#   ScriptSwingReport swing_report.py's Python on a one- and a five-cycle walk of the basic
+#                     gait (44 s under ASan in session 18's CI, the longest of the fast set
+#                     then; the walks' code is SimulateCli.*'s)
 #   ScriptReproduce   scripts/reproduce.py's quick runs of the basic gait and three experiments
 #                     (146 s under ASan in session 15's CI, the longest of the set; its
 #                     walks' code is SimulateCli.* and WalkStart.*'s)
