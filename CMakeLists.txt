@@ -84,6 +84,14 @@ if(BIPED_BUILD_TESTS)
   target_compile_definitions(biped_tests PRIVATE
     BIPED_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BIPED_BINARY="$<TARGET_FILE:biped>")
   add_dependencies(biped_tests biped)
+  # Build time (CI builds this target twice, on 2 cores): the test code itself is compiled at
+  # -O1 in every build type (the library it tests, biped_core, keeps its build type's flags; GCC
+  # takes the last -O given, and target options come after CMAKE_CXX_FLAGS_<CONFIG>). -O1 halves
+  # the Release compile of the heaviest test files (test_qp.cpp 46 -> 24 s) and changes no
+  # result: no -ffast-math, and without -march=native no FMA contraction at any level.
+  target_compile_options(biped_tests PRIVATE -O1)
+  # GoogleTest's and Eigen's headers are parsed once, not once per test file (about 1.8 s each).
+  target_precompile_headers(biped_tests PRIVATE <gtest/gtest.h> <Eigen/Dense>)
   gtest_discover_tests(biped_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   # the figure script on a walking and a passive run (skips without Debian's numpy/h5py/matplotlib)
   add_test(NAME ScriptPlotGait COMMAND bash ${CMAKE_SOURCE_DIR}/tests/scripts/test_plot_gait.sh)
