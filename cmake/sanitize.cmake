@@ -6,8 +6,19 @@
 #
 # Included at the end of CMakeLists.txt, after every target exists: the flags are added to
 # each of them here rather than through add_compile_options (which only reaches later targets).
+#
+# UBSan's `alignment` and `null` checks are left out (-fno-sanitize=alignment,null): they
+# instrument every pointer dereference and member access, and in the Eigen-heavy code they
+# took 43 % of the sanitized build's compile time (tests/control/test_discretize.cpp: 27.6-31.5
+# against 17.0-18.2 CPU s, three runs each), the build that had taken CI past its 20 minutes.
+# Most of what they would catch is caught otherwise: a null dereference faults (ASan reports the
+# SEGV with its stack, and the test fails), and Eigen's aligned SSE loads fault on a misaligned
+# address. What goes unreported: a misaligned scalar access (x86 executes it), and a null
+# reference or member call that reads nothing through the pointer. The other
+# UBSan checks (signed overflow, shifts, bounds, float casts, vptr, returns, ...) stay.
 set(BIPED_SANITIZE_FLAGS
-  -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  -fsanitize=address,undefined -fno-sanitize=alignment,null -fno-omit-frame-pointer
+  -fno-sanitize-recover=undefined)
 
 get_property(_biped_targets DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTY BUILDSYSTEM_TARGETS)
 foreach(_t IN LISTS _biped_targets)
