@@ -9,8 +9,8 @@
 #
 # UBSan's `alignment` and `null` checks are left out (-fno-sanitize=alignment,null): they
 # instrument every pointer dereference and member access, and in the Eigen-heavy code they
-# took 43 % of the sanitized build's compile time (tests/control/test_discretize.cpp: 27.6-31.5
-# against 17.0-18.2 CPU s, three runs each), the build that had taken CI past its 20 minutes.
+# take 41 % of a file's sanitized compile (tests/control/test_discretize.cpp: 27.6-31.5 against
+# 17.0-18.2 CPU s, three runs each); the sanitized build had taken CI past its 20 minutes.
 # Most of what they would catch is caught otherwise: a null dereference faults (ASan reports the
 # SEGV with its stack, and the test fails), and Eigen's aligned SSE loads fault on a misaligned
 # address. What goes unreported: a misaligned scalar access (x86 executes it), and a null

@@ -3,8 +3,9 @@
 # `asan` preset (GCC; RelWithDebInfo with -O1 -g1 and assertions on, build-asan/) and runs the
 # `asan` test preset, every CTest test but those below. Any sanitizer report fails
 # its test: UB aborts (-fno-sanitize-recover), ASan aborts, LeakSanitizer fails the test at
-# exit. From scratch on 2 cores: 9.3 min in session 19's clean clone, the 318 tests 93 s of it
-# (UBSan's alignment and null checks are off, cmake/sanitize.cmake: with them the build took 3 min more).
+# exit. From scratch on 2 cores, session 19's clean clones: 5.4 min on the quiet machine, the 318
+# tests 58 s of it; 9.3 min beside another tenant's load (UBSan's alignment and null checks are
+# off, cmake/sanitize.cmake: with them, under that load, the build took 3 min more).
 #
 #   scripts/test_sanitized.sh                   # build + fast tests
 #   SANITIZE_ALL=1 scripts/test_sanitized.sh    # every test, the slow ones too (+1 minute)
