@@ -89,12 +89,13 @@ def trapezoid(y, t, np):
     return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
 
 
-def ankles(run, np):
+def ankles(run, np, g=None):
     """(x of the right ankle, x of the left ankle) per sample, from q and the file's body
-    geometry (plot_gait.py reads it from the resolved config); None without q."""
+    geometry g (file_geometry(run) when not given: plot_gait.py reads it from the resolved
+    config); None without q."""
     if "q" not in run:
         return None
-    _, ankle = contact_points(run["q"][:], file_geometry(run), np)
+    _, ankle = contact_points(run["q"][:], g if g is not None else file_geometry(run), np)
     return [ankle[side][0] for side in (0, 1)]
 
 
@@ -333,11 +334,11 @@ def push_offs(run, np):
     vy = run["com_velocity"][:, 1]
     grf = run["grf"][:] if "grf" in run else None
     angle = run["joint_angle"][:] if "joint_angle" in run else None
-    ankle_x = ankles(run, np)
     foot_angle = run["q"][:] if "q" in run else None
+    g = file_geometry(run) if foot_angle is not None else None  # the config parsed once
+    ankle_x = ankles(run, np, g)
     com = run["com"][:] if "com" in run else None
     com_x = com[:, 0] if com is not None else None
-    g = file_geometry(run) if foot_angle is not None else None
     steps = run["steps"]
     out = []
     for i in range(len(steps["t_heel_contact"])):

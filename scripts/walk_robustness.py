@@ -19,7 +19,10 @@ six, and how many walked all their cycles), and the means of the gait's figures 
 double support, V_TO, E_m, and `stride_change_deg`: per walk the median over strides 3 on of
 the largest segment-angle change between same-leg heel contacts, 0 for a steady gait) with
 their standard errors over the walks that walked all their cycles: the way to compare two settings of a chaotic walk; and how many of those walks had a
-flight phase of 0.05 s or more (per start: `flights`, `longest_flight`). --json prints the same as one JSON
+flight phase of 0.05 s or more (per start: `flights`, `longest_flight`), and where the falls
+happen (`fell_by_steps`: how many fell after 0-3, 4-7, ... steps; `past_transient_walked` of
+`past_transient`: of the starts that landed 8 steps or more, how many walked all their cycles,
+the gait's own survival once the start's transient is over). --json prints the same as one JSON
 object; --compare A.json B.json prints B's means against A's, in % of A's, with the standard
 error of the difference.
 
@@ -62,6 +65,26 @@ def stride_change_deg(d):
     by once the start-up is over; 0 for a steady gait. None with fewer strides."""
     v = [c["angle_deg"] for c in (d.get("convergence") or [])[SETTLED_FROM_STRIDE - 1:]]
     return median(v) if v else None
+
+
+TRANSIENT_STEPS = 8  # steps: four strides, past which a start's transient has mostly died out (session 20)
+FALL_BINS = ((0, 3), (4, 7), (8, 11), (12, 15), (16, 19), (20, None))
+
+
+def falls_by_steps(rows):
+    """Where the falls happen: per bin of steps landed before the fall ("0-3", ..., "20+"), how
+    many of the rows that did not walk all their cycles fell there; and of the starts that
+    landed TRANSIENT_STEPS steps or more (the walks that walked included), how many then walked
+    all their cycles. Falls in the first steps are the start's transient (the walking start's
+    swing leg is not the gait's); the share walked of those past it is the cycle's own survival."""
+    fell = [r for r in rows if r["status"] != "walked"]
+    bins = {}
+    for lo, hi in FALL_BINS:
+        key = f"{lo}-{hi}" if hi is not None else f"{lo}+"
+        bins[key] = sum(r["steps"] >= lo and (hi is None or r["steps"] <= hi) for r in fell)
+    past = [r for r in rows if r["status"] == "walked" or r["steps"] >= TRANSIENT_STEPS]
+    return {"fell_by_steps": bins, "past_transient": len(past),
+            "past_transient_walked": sum(r["status"] == "walked" for r in past)}
 
 
 def ensemble_means(rows):
@@ -329,6 +352,8 @@ def main():
             k: median([r["push_off_launch"][k] for r in rows
                        if r["status"] != "walked" and r["push_off_launch"] is not None])
             for k in LAUNCH_FIGURES},
+        # where the falls happen: in the start's transient or on the gait's own cycle
+        **falls_by_steps(rows),
         "from": os.path.abspath(a.from_file) if a.from_file else None,
         "runs": rows,
     }
@@ -349,6 +374,10 @@ def main():
         print(f"  {summary['fell_after_flight']} of the {falls} falls came after a flight of {FLIGHT_S} s or more "
               f"({summary['fell_within_half_a_second_of_flight']} within 0.5 s of it; it began in double support "
               f"{fi['double support']} times, in a swing {fi['swing']} times)")
+        fb = summary["fell_by_steps"]
+        print("  falls after " + ", ".join(f"{k}: {v}" for k, v in fb.items()) + " steps; of the "
+              f"{summary['past_transient']} starts that landed {TRANSIENT_STEPS} steps or more, "
+              f"{summary['past_transient_walked']} walked all cycles")
         la = summary["fell_after_push_off_launch"]
         if la["com_vx_start_m_per_s"] is not None:
             print(f"  in double support (medians): CoM at heel contact {la['com_vx_start_m_per_s']:.2f} m/s, "

@@ -36,6 +36,17 @@ assert abs(m["mean_speed"]["mean"] - 1.2) < 1e-12 and abs(m["mean_speed"]["sem"]
 assert abs(m["E_m"]["mean"] - 2.5) < 1e-12 and abs(m["E_m"]["sem"] - 0.5) < 1e-12, m  # None left out
 assert "step_time" not in m and walk_robustness.ensemble_means([]) == {"walks": 0}
 
+# where falls happen: by steps landed before the fall, and the survival past the transient
+rows = [{"status": "fell", "steps": 2}, {"status": "fell", "steps": 3}, {"status": "fell", "steps": 4},
+        {"status": "fell", "steps": 8}, {"status": "fell", "steps": 21}, {"status": "walked", "steps": 22},
+        {"status": "failed", "steps": 12}]
+fb = walk_robustness.falls_by_steps(rows)
+assert fb["fell_by_steps"] == {"0-3": 2, "4-7": 1, "8-11": 1, "12-15": 1, "16-19": 0, "20+": 1}, fb
+assert (fb["past_transient"], fb["past_transient_walked"]) == (4, 1), fb  # steps 8, 21, 12 and the walk
+assert sum(fb["fell_by_steps"].values()) == 6
+assert walk_robustness.falls_by_steps([]) == {"fell_by_steps": {k: 0 for k in fb["fell_by_steps"]},
+                                              "past_transient": 0, "past_transient_walked": 0}
+
 # --compare's rows: B against A in % of A, with the standard error of the difference
 a = {"walks": 2, "E_m": {"mean": 2.0, "sem": 0.03}, "mean_speed": {"mean": 1.0, "sem": 0.0}}
 b = {"walks": 3, "E_m": {"mean": 2.1, "sem": 0.04}}
@@ -73,6 +84,7 @@ assert run["stride_change_deg"] is None, run
 # flight phases as the walk's JSON gives them; the one-cycle basic gait's only one is a short hop
 assert run["flights"] >= 0 and 0.0 <= run["longest_flight"] < walk_robustness.FLIGHT_S, run
 assert d["walked_with_flight"] == 0, d["walked_with_flight"]
+assert sum(d["fell_by_steps"].values()) == (run["status"] != "walked") and d["past_transient"] <= 1, d
 assert run["first_long_flight"] is None and run["first_long_flight_in"] == "", run
 # where a walk's first long flight begins (steps: swing 0-0.5 s, double support 0.5-0.7 s, swing 0.7-1.2 s)
 steps = [{"t_toe_off": 0.0, "t_heel_contact": 0.5}, {"t_toe_off": 0.7, "t_heel_contact": 1.2}]
