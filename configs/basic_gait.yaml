@@ -15,7 +15,10 @@
 controller:
   type: qdmc
   sample_time: 0.015         # s (not given by the paper): README "Walking", 49 starts: 0.01 4.0, 0.015 9.7-10.0,
-                             # 0.02 7.8-8.0, 0.025 8.7, 0.03 6.5-7.9, 0.035 3.2 good steps in a row
+                             # 0.02 7.8-8.0, 0.025 8.7, 0.03 6.5-7.9, 0.035 3.2 good steps in a row;
+                             # session 20, 169 starts on this gait: 0.01 8, 0.0125 93, 0.015 139 (134 in
+                             # the rounding variant), 0.0165 129, 0.0175 120 (125), 0.0185 113, 0.02 115
+                             # walk 10 cycles (README "Where the falls happen")
   # λ, Eq. 11b (not given by the paper). In double support the back leg's hip and knee get
   # 0.3: the paper's Table 2 has the back hip and knee doing half of the push-off's positive
   # work (17 + 17 of 71 J), which at λ = 1 never pays against the CoM-speed objective.
