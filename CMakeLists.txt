@@ -121,6 +121,10 @@ if(BIPED_BUILD_TESTS)
   add_test(NAME ScriptContactSequence COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_contact_sequence.py)
   set_tests_properties(ScriptContactSequence PROPERTIES ENVIRONMENT "BIPED_BINARY=$<TARGET_FILE:biped>" TIMEOUT 120
                        SKIP_RETURN_CODE 77)
+  # scripts/check_includes.py: the precompiled header taken out of a compile command, and a
+  # synthetic test file that lacks an include caught (two one-line files, about 1 s)
+  add_test(NAME ScriptCheckIncludes COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/scripts/test_check_includes.py)
+  set_tests_properties(ScriptCheckIncludes PROPERTIES TIMEOUT 60)
   # the sweep killed 20 times with SIGKILL and resumed (about 40 s; skips without h5py)
   add_test(NAME ScriptKillTrial COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/kill_trial.sh)
   set_tests_properties(ScriptKillTrial PROPERTIES ENVIRONMENT "BIPED=$<TARGET_FILE:biped>" TIMEOUT 300
