@@ -76,7 +76,9 @@ def falls_by_steps(rows):
     many of the rows that did not walk all their cycles fell there; and of the starts that
     landed TRANSIENT_STEPS steps or more (the walks that walked included), how many then walked
     all their cycles. Falls in the first steps are the start's transient (the walking start's
-    swing leg is not the gait's); the share walked of those past it is the cycle's own survival."""
+    swing leg is not the gait's); the share walked of those past it is the cycle's own survival.
+    Every walk that walked is past it, so past_transient_walked is starts_walked, kept beside
+    past_transient so that the fraction reads from one place."""
     fell = [r for r in rows if r["status"] != "walked"]
     bins = {}
     for lo, hi in FALL_BINS:
