@@ -57,10 +57,11 @@ void visit(V& v, gait::Objective& o) {
     const std::string name = o.output.name;  // parse_output_name resets its output, name included
     gait::parse_output_name(name, o.output);
   });
-  // the words a reference may be: App. B's value for the swing femur and the CoM speed, the
-  // gait's trunk angle for an angle
+  // the words a reference may be: App. B's value for the swing femur (as the thigh's angle or
+  // as the swing hip's flexion) and the CoM speed, the gait's trunk angle for an angle
   std::vector<std::string> words;
-  if (o.output.name == "swing_thigh_angle" || o.output.name == "com_velocity_x") words.emplace_back("reconstructed");
+  if (o.output.name == "swing_thigh_angle" || o.output.name == "swing_hip_flexion" || o.output.name == "com_velocity_x")
+    words.emplace_back("reconstructed");
   if (is_angle(o.output)) words.emplace_back("trunk");
   int word = -1;
   for (std::size_t i = 0; i < words.size(); ++i)
@@ -68,7 +69,7 @@ void visit(V& v, gait::Objective& o) {
       word = static_cast<int>(i);
   v.number_or_word("reference", o.reference, word, words, output_unit(o.output), Range::any(),
                    "y_ref in the output's unit (deg for angles, deg/s for rates, m/s, N, m, kg m²/s), or reconstructed (App. B: "
-                   "swing_thigh_angle, com_velocity_x) or trunk (gait.trunk_angle)");
+                   "swing_thigh_angle, swing_hip_flexion, com_velocity_x) or trunk (gait.trunk_angle)");
   v.on_load([&] {
     o.reconstructed = word >= 0 && words[static_cast<std::size_t>(word)] == "reconstructed";
     o.trunk_reference = word >= 0 && words[static_cast<std::size_t>(word)] == "trunk";

@@ -41,6 +41,13 @@ PhaseSpec table_c2_push_off() {
   return p;
 }
 
+double reconstructed_reference(const Objective& o, double push_off_speed_m_per_s, double swing_thigh_rad,
+                               double trunk_lean_rad) {
+  if (o.output.quantity == Quantity::kComVelocityX) return push_off_speed_m_per_s;
+  if (o.output.quantity == Quantity::kJointFlexion) return swing_thigh_rad + trunk_lean_rad;  // swing_hip_flexion
+  return swing_thigh_rad;
+}
+
 GaitSpec basic_gait() {
   GaitSpec g;
   for (auto& l : g.leg) {

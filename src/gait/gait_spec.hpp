@@ -41,7 +41,7 @@ namespace biped::gait {
 
 struct Objective {
   OutputSpec output;
-  bool reconstructed = false;  // reference from App. B (swing femur, CoM speed)
+  bool reconstructed = false;  // reference from App. B (swing femur or swing hip, CoM speed)
   bool trunk_reference = false;  // reference = gait.trunk_angle
   double reference = 0.0;      // in the output's units (gait/outputs.hpp): rad, m/s
   double weight = 0.0;         // γ
@@ -295,6 +295,16 @@ std::array<double, model::kNumJoints> move_suppression_of(const ControllerSpec& 
 // leg's replaced by stance_torque_weight where given), push_off_torque_weight in double support.
 std::array<double, model::kNumJoints> torque_weight_of(const ControllerSpec& c, bool double_support,
                                                        int stance_or_front);
+
+// The reference of a `reconstructed` objective (App. B), in the output's units: V_TO for
+// com_velocity_x; for the swing femur, App. B's thigh angle at heel contact, as the segment
+// angle (swing_thigh_angle, Table C2's "Swing Femur") or as the swing hip's flexion
+// (swing_hip_flexion, not in the paper: θ_hip = φ_thigh − φ_trunk with the trunk at its
+// commanded forward lean, φ_trunk = −trunk_lean_rad, so that the two agree at heel contact
+// when the trunk is where it is commanded; the hip's angle is blind to a rotation of the
+// whole body, which the thigh's absolute angle is not).
+double reconstructed_reference(const Objective& o, double push_off_speed_m_per_s, double swing_thigh_rad,
+                               double trunk_lean_rad);
 
 // Table C2's objectives of each phase.
 PhaseSpec table_c2_swing();

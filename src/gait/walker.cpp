@@ -122,7 +122,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   double phase_start = 0.0;
   int planned_samples = 0;
   int samples_in_phase = 0;
-  double swing_thigh_ref_deg = 0.0;
+  double swing_thigh_ref_rad = 0.0;
   double speed_ref = 0.0;
   int right_contacts = 0;
   Eigen::VectorXd u = Eigen::VectorXd::Zero(bp.num_inputs());
@@ -183,10 +183,10 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       return false;
     }
     planned_samples = swing_samples_of(r.step_time_s);
-    swing_thigh_ref_deg = r.swing_thigh_rad;
+    swing_thigh_ref_rad = r.swing_thigh_rad;
     step.planned_step_time_s = r.step_time_s;
     step.planned_step_length_m = r.step_length_m;
-    step.swing_thigh_reference_deg = swing_thigh_ref_deg * 180.0 / M_PI;
+    step.swing_thigh_reference_deg = swing_thigh_ref_rad * 180.0 / M_PI;
     res.steps.push_back(step);
     return true;
   };
@@ -263,7 +263,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       so.name = &o.output.name;
       so.weight = o.weight;
       so.end_point = o.end_point;
-      so.reference = o.reconstructed ? ((o.output.quantity == Quantity::kComVelocityX) ? speed_ref : swing_thigh_ref_deg)
+      so.reference = o.reconstructed ? reconstructed_reference(o, speed_ref, swing_thigh_ref_rad, gait.trunk_angle_rad)
                                      : (o.trunk_reference ? gait.trunk_angle_rad : o.reference);
       p.outputs.push_back(resolve(o.output, roles));
       p.objectives.push_back(so);

@@ -148,6 +148,17 @@ TEST(ConfigObjectives, BadItemsAreLocatedErrors) {
     EXPECT_NE(expected.find("\"trunk\""), std::string::npos) << e.problem();
     EXPECT_EQ(expected.find("reconstructed"), std::string::npos) << e.problem();
   }
+  {  // the swing hip's flexion may be App. B's femur too; the stance hip's may not
+    const RunConfig c = load_run_config_text(
+        "gait:\n  swing:\n    objectives:\n      - {output: swing_hip_flexion, reference: reconstructed, weight: 2000, type: end_point}\n",
+        "t.yaml");
+    ASSERT_EQ(c.gait.swing.objectives.size(), 1u);
+    EXPECT_TRUE(c.gait.swing.objectives[0].reconstructed);
+    const ConfigError e =
+        error_of("gait:\n  swing:\n    objectives:\n      - {output: stance_hip_flexion, reference: reconstructed}\n");
+    EXPECT_EQ(e.key(), "gait.swing.objectives[0].reference");
+    EXPECT_EQ(e.problem().substr(e.problem().find("expected")).find("reconstructed"), std::string::npos) << e.problem();
+  }
   {
     const ConfigError e = error_of("gait:\n  swing:\n    objectives:\n      - {output: trunk_angle, wieght: 1}\n");
     EXPECT_EQ(e.key(), "gait.swing.objectives[0].wieght");

@@ -11,8 +11,11 @@
 
 #include "../common/sample_at.hpp"
 #include "config/run_config.hpp"
+#include "gait/gait_spec.hpp"
+#include "gait/outputs.hpp"
 #include "gait/summary.hpp"
 #include "gait/walker.hpp"
+#include "model/dynamics.hpp"
 
 using namespace biped;
 
@@ -283,6 +286,43 @@ TEST(GaitWalk, TorqueWeightMapsToJointsAsTheMoveSuppressionDoes) {
   EXPECT_EQ(w[model::kAnkleL], 0.3);
   w = gait::torque_weight_of(c, true, model::kRight);
   for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(w[j], c.push_off_torque_weight[j % 3]) << j;
+}
+
+// App. B's femur as the swing hip's flexion (not in the paper): θ_hip = φ_thigh − φ_trunk with
+// the trunk at its commanded lean (φ_trunk = −lean), so the hip's reference is the thigh's
+// plus the lean; the thigh's and the CoM speed's references are App. B's values as they are.
+TEST(GaitWalk, ReconstructedHipFlexionIsTheThighRelativeToTheCommandedTrunk) {
+  gait::Objective thigh, hip, speed;
+  ASSERT_TRUE(gait::parse_output_name("swing_thigh_angle", thigh.output));
+  ASSERT_TRUE(gait::parse_output_name("swing_hip_flexion", hip.output));
+  ASSERT_TRUE(gait::parse_output_name("com_velocity_x", speed.output));
+  const double thigh_rad = 0.45, lean_rad = 10.0 * M_PI / 180.0;
+  EXPECT_EQ(gait::reconstructed_reference(thigh, 1.25, thigh_rad, lean_rad), thigh_rad);
+  EXPECT_EQ(gait::reconstructed_reference(speed, 1.25, thigh_rad, lean_rad), 1.25);
+  EXPECT_DOUBLE_EQ(gait::reconstructed_reference(hip, 1.25, thigh_rad, lean_rad), thigh_rad + lean_rad);
+  EXPECT_EQ(gait::reconstructed_reference(hip, 1.25, thigh_rad, 0.0), thigh_rad);  // upright: the same
+  // the hip angle of the heel-contact posture App. B builds: that thigh under a trunk leaning
+  // forward by `lean` (φ_trunk = −lean), from the model's own joint-angle map
+  model::VecQd q = model::VecQd::Zero();
+  q[model::kPhiTrunk] = -lean_rad;
+  q[model::kPhiThighL] = thigh_rad;
+  EXPECT_DOUBLE_EQ(model::joint_angle(q, model::kHipL), gait::reconstructed_reference(hip, 1.25, thigh_rad, lean_rad));
+}
+
+// And in a walk: the swing femur's end point given as the hip's flexion lands the first step
+// at the commanded length, as the thigh's does (the README's screen: over the 169 starts it
+// walks about as many as Table C2's segment angle).
+TEST(GaitWalk, FemurAsTheHipsFlexionLandsTheFirstStep) {
+  const gait::WalkResult r = basic_walk(
+      [](config::RunConfig& c) {
+        for (gait::Objective& o : c.gait.swing.objectives)
+          if (o.output.name == "swing_thigh_angle") ASSERT_TRUE(gait::parse_output_name("swing_hip_flexion", o.output));
+      },
+      0.6);
+  ASSERT_GE(r.steps.size(), 1u) << r.status << ": " << r.message;
+  const gait::StepRecord& s = r.steps.front();
+  ASSERT_GT(s.t_heel_contact_s, 0.0) << "no heel contact: " << r.status << ": " << r.message;
+  EXPECT_NEAR(s.step_length_m, 0.75, 0.075);
 }
 
 // And in a walk: with ρ 0.2 on the stance ankle the plantarflexion that the swing otherwise
