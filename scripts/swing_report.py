@@ -29,7 +29,9 @@ Usage: /usr/bin/python3 scripts/swing_report.py FILE.h5 [--skip N] [--json]
 instead: its duration, the CoM's horizontal speed at its start and end (V_TO) and its vertical
 velocity there (vy; > 0 rising), the vertical impulse of the front and back feet's ground
 reaction over it (Iy f, Iy b, N s: with the body weight's m g T_DS they give m Δvy), the front
-knee's mean flexion (deg), and the active moments of the back and front legs' hips, knees and
+foot's share of the two feet's normal force over each quarter of the double support (f load1
+… f load4: who carries it; the human's front leg takes the weight), the front knee's mean
+flexion (deg), and the active moments of the back and front legs' hips, knees and
 ankles (mean, and with --json min and max): where a push-off gains or loses its speed, which
 joints a torque limit holds, and whether it launches the body upward. Then what sets the next
 swing's start: the front foot's angle at heel contact (deg, toe up +), the CoM's horizontal
@@ -360,6 +362,13 @@ def push_offs(run, np):
             for role, side in (("back", 1 - front), ("front", front)):
                 fy = grf[m, 2 * side, 1] + grf[m, 2 * side + 1, 1]
                 row["%s_vertical_impulse_Ns" % role] = trapezoid(fy, tm, np)
+            # who carries the double support: the front foot's share of the two feet's normal
+            # force, summed over each quarter of the phase's samples (None where neither
+            # foot carries any); the paper's and the human's front leg takes the weight
+            ffy = grf[m, 2 * front, 1] + grf[m, 2 * front + 1, 1]
+            tfy = ffy + grf[m, 2 * (1 - front), 1] + grf[m, 2 * (1 - front) + 1, 1]
+            for k, (fq, tq) in enumerate(zip(np.array_split(ffy, 4), np.array_split(tfy, 4))):
+                row["front_load_share_q%d" % (k + 1)] = float(fq.sum() / tq.sum()) if tq.sum() > 0 else None
             if com is not None and foot_angle is not None:
                 # the CoM's change of speed split about the CoM itself (an identity, as --forces):
                 # c_y F_x = Σ (c_x − r_ix) F_iy + Σ r_iy F_ix + L'_c, the force aimed from the
@@ -397,7 +406,9 @@ def push_offs(run, np):
 PUSH_OFF_COLUMNS = [("duration_s", "DS (s)", "%.3f"), ("com_vx_start_m_per_s", "vx HC", "%.2f"),
                     ("com_vx_end_m_per_s", "vx TO", "%.2f"), ("com_vy_start_m_per_s", "vy HC", "%.2f"),
                     ("com_vy_end_m_per_s", "vy TO", "%.2f"), ("front_vertical_impulse_Ns", "Iy f", "%.1f"),
-                    ("back_vertical_impulse_Ns", "Iy b", "%.1f"), ("front_knee_flexion_mean_deg", "f knee°", "%.1f")] + [
+                    ("back_vertical_impulse_Ns", "Iy b", "%.1f")] + [
+    ("front_load_share_q%d" % k, "f load%d" % k, "%.2f") for k in (1, 2, 3, 4)] + [
+    ("front_knee_flexion_mean_deg", "f knee°", "%.1f")] + [
     ("%s_%s_mean_Nm" % (role, name), "%s %s" % (role[0], name), "%.1f")
     for role in ("back", "front") for name in JOINTS] + [
     ("front_foot_angle_hc_deg", "foot HC°", "%.1f"), ("com_travel_m", "CoM dx", "%.3f"),
@@ -425,7 +436,10 @@ def mean_row(rows, skip, columns=None, count="swings"):
     kept = rows[skip:] if len(rows) > skip else rows
     if not kept:
         return None
-    return {key: sum(r[key] for r in kept) / len(kept) for key, _, _ in columns} | {count: len(kept)}
+    def mean(key):  # over the rows that have a value (a load share is None where no foot is loaded)
+        values = [r[key] for r in kept if r[key] is not None]
+        return sum(values) / len(values) if values else None
+    return {key: mean(key) for key, _, _ in columns} | {count: len(kept)}
 
 
 def main(argv):
@@ -491,10 +505,10 @@ def main(argv):
     print("%-5s %-5s " % ("step", "front" if push_off else "leg") + " ".join("%8s" % h for _, h, _ in columns))
     for r in rows:
         print("%-5d %-5s " % (r["step"], r[side_key]) +
-              " ".join("%8s" % (fmt % r[k]) for k, _, fmt in columns))
+              " ".join("%8s" % ("—" if r[k] is None else fmt % r[k]) for k, _, fmt in columns))
     if mean:
         print("%-11s " % ("mean %d on" % (skip + 1) if len(rows) > skip else "mean") +
-              " ".join("%8s" % (fmt % mean[k]) for k, _, fmt in columns))
+              " ".join("%8s" % ("—" if mean[k] is None else fmt % mean[k]) for k, _, fmt in columns))
     return 0
 
 

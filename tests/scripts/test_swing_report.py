@@ -140,6 +140,10 @@ with tempfile.TemporaryDirectory() as tmp:
     # 0.15 s, back (right) 300 N x 0.15 s; after step 2 the roles swap over 0.2 s
     assert abs(p1["front_vertical_impulse_Ns"] - 75.0) < 1.0 and abs(p1["back_vertical_impulse_Ns"] - 45.0) < 0.6, p1
     assert abs(p2["front_vertical_impulse_Ns"] - 60.0) < 0.6 and abs(p2["back_vertical_impulse_Ns"] - 100.0) < 1.0, p2
+    # who carries it: the front foot's share of the normal force, 500 / 800 in every quarter
+    # after step 1 (the left heel in front), 300 / 800 after step 2 (the right ball)
+    for k in (1, 2, 3, 4):
+        assert abs(p1["front_load_share_q%d" % k] - 0.625) < 1e-12 and abs(p2["front_load_share_q%d" % k] - 0.375) < 1e-12
     # the front knee (left after step 1: column 4, angle 0) is not flexed
     assert p1["front_knee_flexion_mean_deg"] == 0.0
     # the front (left) foot lands 0.5 rad toe-up; CoM and front ankle both travel 0.15 m
@@ -157,6 +161,33 @@ with tempfile.TemporaryDirectory() as tmp:
     lean = float(np.sum(0.5 * (lean[1:] + lean[:-1]) * np.diff(tm)))
     assert p1["dvx_m_per_s"] == 0.0 and abs(p1["dvx_lean_m_per_s"] - lean) < 1e-12, (p1, lean)
     assert abs(p1["dvx_spin_m_per_s"] + lean) < 1e-12 and lean < -0.02, (p1, lean)
+
+    # the shares by quarter on a load that moves from the back foot to the front one: over
+    # push-off 1's 151 samples (0.70-0.85 s) the front (left) heel carries 800 s and the back
+    # (right) ball 800 (1 - s), s from 0 to 1; quarters of 38, 38, 38 and 37 samples (numpy's
+    # array_split), so each share is the mean of s over its quarter; a quarter with no load
+    # on either foot is None, and the mean row leaves it out
+    moved = os.path.join(tmp, "moved.h5")
+    with h5py.File(path, "r") as src, h5py.File(moved, "w") as dst:
+        src.copy("runs", dst)
+        g2 = dst["runs/0/grf"][...]
+        w = (t >= 0.7) & (t <= 0.85)
+        ramp = np.linspace(0.0, 1.0, int(w.sum()))
+        g2[w, 2, 1] = 800.0 * ramp
+        g2[w, 1, 1] = 800.0 * (1.0 - ramp)
+        w2 = (t >= 1.4) & (t <= 1.6)
+        g2[w2, :, 1] = 0.0  # push-off 2: no load at all
+        del dst["runs/0/grf"]
+        dst["runs/0/grf"] = g2
+    po = report(moved, "--push-off", "--skip", "0")
+    q1 = po["push_offs"][0]
+    for k, part in enumerate(np.array_split(ramp, 4)):
+        assert abs(q1["front_load_share_q%d" % (k + 1)] - part.mean()) < 1e-12, (k, q1)
+    assert q1["front_load_share_q1"] < 0.2 and q1["front_load_share_q4"] > 0.8, q1
+    assert all(po["push_offs"][1]["front_load_share_q%d" % k] is None for k in (1, 2, 3, 4)), po["push_offs"][1]
+    assert abs(po["mean"]["front_load_share_q2"] - q1["front_load_share_q2"]) < 1e-12, po["mean"]
+    r = subprocess.run([sys.executable, script, moved, "--push-off", "--skip", "0"], capture_output=True, text=True)
+    assert r.returncode == 0 and "—" in r.stdout, r.stdout + r.stderr
 
     # --forces on a static synthetic stance: right leg vertical, its ankle at the origin
     # (hip at thigh + shank, plot_gait.py's default lengths), the CoM at (0.1, 1.0), the right
