@@ -90,6 +90,10 @@ gait:
   # the front leg (from its ankle) held at 0 through double support, at the weight of Table
   # C2's push-off objectives. App. B plans the swing as the CoM on a circle about that ankle;
   # without it the push-off launches the body along the leg (flights of 0.15-0.24 s seen).
+  # Session 21: it is also what keeps the double support's load on the back leg (it builds the
+  # back ankle's push), where the paper's front leg takes the weight and its knee yields; as a
+  # limit instead (<= 0 over the second half) 55 of the 169 starts walk (README "Who carries
+  # the double support").
   # (2) Session 9: the back thigh's rate at the end of double support, 172 deg/s (3 rad/s, the
   # walking start's swing_thigh_rate), at a low weight, γ 5 per rad/s: of 0-1000 tried, the
   # one with the most of 169 starts walking 10 cycles, in two rounding-level variants (104 and
