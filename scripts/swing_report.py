@@ -359,16 +359,16 @@ def push_offs(run, np):
             # vertical impulse of each foot's ground reaction (heel + ball) over the double
             # support, trapezoid rule on the recorded samples
             tm = t[m]
+            fy = {}  # each foot's normal force (heel + ball), by role
             for role, side in (("back", 1 - front), ("front", front)):
-                fy = grf[m, 2 * side, 1] + grf[m, 2 * side + 1, 1]
-                row["%s_vertical_impulse_Ns" % role] = trapezoid(fy, tm, np)
+                fy[role] = grf[m, 2 * side, 1] + grf[m, 2 * side + 1, 1]
+                row["%s_vertical_impulse_Ns" % role] = trapezoid(fy[role], tm, np)
             # who carries the double support: the front foot's share of the two feet's normal
             # force, summed over each quarter of the phase's samples (None where neither
             # foot carries any); the paper's and the human's front leg takes the weight
-            ffy = grf[m, 2 * front, 1] + grf[m, 2 * front + 1, 1]
-            tfy = ffy + grf[m, 2 * (1 - front), 1] + grf[m, 2 * (1 - front) + 1, 1]
-            for k, (fq, tq) in enumerate(zip(np.array_split(ffy, 4), np.array_split(tfy, 4))):
-                row["front_load_share_q%d" % (k + 1)] = float(fq.sum() / tq.sum()) if tq.sum() > 0 else None
+            for k, (fq, bq) in enumerate(zip(np.array_split(fy["front"], 4), np.array_split(fy["back"], 4))):
+                total = (fq + bq).sum()
+                row["front_load_share_q%d" % (k + 1)] = float(fq.sum() / total) if total > 0 else None
             if com is not None and foot_angle is not None:
                 # the CoM's change of speed split about the CoM itself (an identity, as --forces):
                 # c_y F_x = Σ (c_x − r_ix) F_iy + Σ r_iy F_ix + L'_c, the force aimed from the
