@@ -141,6 +141,8 @@ contact:
   damping_x: 1000            # N s/m, ≥ 0: tangential damper D_gx
   damping_y: 10000           # N s/m, ≥ 0: normal damper D_gy
   friction: 0.5              # μ, ≥ 0: Coulomb friction coefficient
+  normal_damper_pulls: false # bool: true, Eq. A1 unclamped (the damper pulls a penetrating
+                             # point that moves up; friction on |F_n|); false, F_n ≥ 0
   enabled: true              # bool: false, no ground contact at all (tests, free fall)
 
 # ---- ground --------------------------------------------------------------------------------

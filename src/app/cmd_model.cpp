@@ -73,10 +73,11 @@ std::string to_json(const config::RunConfig& c) {
   const model::ContactParams& k = c.model.contact;
   s += fmt::format(
       "  \"contact\": {{\"stiffness_x_N_per_m\": {}, \"stiffness_y_N_per_m\": {}, "
-      "\"damping_x_Ns_per_m\": {}, \"damping_y_Ns_per_m\": {}, \"friction\": {}, \"enabled\": {}}},\n",
+      "\"damping_x_Ns_per_m\": {}, \"damping_y_Ns_per_m\": {}, \"friction\": {}, "
+      "\"normal_damper_pulls\": {}, \"enabled\": {}}},\n",
       json::number(k.stiffness_x_N_per_m), json::number(k.stiffness_y_N_per_m),
       json::number(k.damping_x_Ns_per_m), json::number(k.damping_y_Ns_per_m), json::number(k.friction),
-      json::boolean(k.enabled));
+      json::boolean(k.normal_damper_pulls), json::boolean(k.enabled));
   s += fmt::format("  \"ground_slope\": {},\n", json::number(c.model.ground.slope));
   s += fmt::format("  \"gravity_m_per_s2\": {}\n", json::number(c.model.gravity_m_per_s2));
   s += "}\n";

@@ -123,6 +123,9 @@ void visit(V& v, model::ContactParams& c) {
           "normal damper D_gy (App. C: 1e4)");
   v.field("friction", c.friction, Unit::kNone, Range::non_negative(),
           "Coulomb friction coefficient μ (App. C: 0.5)");
+  v.field("normal_damper_pulls", c.normal_damper_pulls,
+          "true: Eq. A1 as written, unclamped: the normal damper pulls a penetrating point that "
+          "moves up (false: the normal force never pulls, DESIGN.md)");
   v.field("enabled", c.enabled, "false: no ground contact at all (tests, free fall)");
 }
 

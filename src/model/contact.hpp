@@ -6,12 +6,20 @@
 //   gap d = (p − p_ground(x))·n       (n the ground normal; d < 0 is penetration)
 //   F_n = max(0, −K_gy d − D_gy v_n)                                     (A1, A4)
 //   stick: F_t = −K_gx (p − p_anchor)·t − D_gx v_t                        (A2)
-//   slide: F_t = −μ F_n σ,  σ = +1 sliding forward (v_t > 0), −1 backward  (A3, A5)
+//   slide: F_t = −μ |F_n| σ,  σ = +1 sliding forward (v_t > 0), −1 backward (A3, A5)
 //   F = F_n n + F_t t
 //
 // K_gx = 1e5 N/m, K_gy = 1e6 N/m, D_gx = 1e3 N s/m, D_gy = 1e4 N s/m, μ = 0.5.
 // The normal force never pulls (the clamp at zero). On level ground n = (0, 1), t = (1, 0)
 // and these are exactly the paper's vertical and horizontal forces.
+//
+// Option (`normal_damper_pulls`, off by default; DESIGN.md asks for the clamp): Eq. A1 as the
+// paper writes it has no clamp, only the switch l(d) of A4, so while a point penetrates and
+// moves up faster than K_gy |d| / D_gy its damper pulls it down (a suction at every lift-off,
+// up to D_gy v_n). With the option F_n = −K_gy d − D_gy v_n whenever the point touches, and
+// friction acts on |F_n| (A2's test reads |F_gx / F_gy| ≤ μ, A3 takes the magnitude), so that
+// a pulling point neither pushes along its slide nor chatters between stick and slide. With
+// the clamp |F_n| = F_n and nothing changes.
 //
 // Deviation (generalization): on a slope the spring acts along the ground normal and the
 // friction along the tangent, not vertically and horizontally as written in App. A. With
@@ -40,6 +48,7 @@ struct ContactParams {
   double damping_x_Ns_per_m = 1e3;    // D_gx
   double damping_y_Ns_per_m = 1e4;    // D_gy
   double friction = 0.5;              // μ
+  bool normal_damper_pulls = false;   // Eq. A1 unclamped (see above); false: F_n ≥ 0
   bool enabled = true;
 };
 
@@ -81,14 +90,14 @@ inline ContactForce<T> contact_force(const ContactParams& c, const Ground& g, Co
   if (!c.enabled || mode == ContactMode::kAir) return f;
   const T vn = vx * nx + vy * ny;
   T fn = -c.stiffness_y_N_per_m * f.gap - c.damping_y_Ns_per_m * vn;
-  if (fn < 0.0) fn = T(0.0);
+  if (!c.normal_damper_pulls && fn < 0.0) fn = T(0.0);
   T ft;
   if (mode == ContactMode::kStick) {
     const T s = (px - anchor_x) * tx + (py - anchor_y) * ty;
     ft = -c.stiffness_x_N_per_m * s - c.damping_x_Ns_per_m * f.v_tangential;
   } else {
     const double sigma = (mode == ContactMode::kSlideForward) ? 1.0 : -1.0;
-    ft = -c.friction * sigma * fn;
+    ft = -c.friction * sigma * (fn < 0.0 ? T(-fn) : fn);
   }
   f.normal = fn;
   f.tangential = ft;

@@ -309,7 +309,7 @@ int Plant::roots(double /*t*/, const double* x, double* g) {
     switch (contact_.mode[c]) {
       case ContactMode::kAir: g[2 * c + 1] = 1.0; break;
       case ContactMode::kStick:
-        g[2 * c + 1] = model_.contact.friction * ps.f.normal - std::fabs(ps.f.tangential);
+        g[2 * c + 1] = model_.contact.friction * std::fabs(ps.f.normal) - std::fabs(ps.f.tangential);
         break;
       case ContactMode::kSlideForward: g[2 * c + 1] = ps.f.v_tangential; break;
       case ContactMode::kSlideBackward: g[2 * c + 1] = -ps.f.v_tangential; break;

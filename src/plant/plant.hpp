@@ -7,7 +7,7 @@
 //   air:    g₀ = gap d                 (↓ through 0: touch-down → slide, or stick if v_t = 0)
 //           g₁ = 1                     (inactive)
 //   stick:  g₀ = gap d                 (↑ through 0: lift-off → air)
-//           g₁ = μF_n − |F_t|          (↓ through 0: friction exceeded → slide, σ = −sign F_t)
+//           g₁ = μ|F_n| − |F_t|        (↓ through 0: friction exceeded → slide, σ = −sign F_t)
 //   slide:  g₀ = gap d                 (↑ through 0: lift-off → air)
 //           g₁ = σ v_t                 (↓ through 0: the point stops → stick, anchor there)
 //

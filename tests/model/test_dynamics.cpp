@@ -668,6 +668,39 @@ TEST(DynamicsContact, NormalForceNeverPulls) {
   EXPECT_EQ(fo.fy, 0.0);
 }
 
+// Eq. A1 as the paper writes it (contact.normal_damper_pulls): no clamp, so a penetrating
+// point that moves up faster than K_gy |d| / D_gy is pulled down; friction acts on |F_n| and
+// still opposes the slide. The same points as above with the clamp give 0.
+TEST(DynamicsContact, NormalDamperPullsOnlyWhenAsked) {
+  const model::Ground level{};
+  model::ContactParams pulls;
+  pulls.normal_damper_pulls = true;
+  const double d = 1e-4, v_up = 1.0;
+  const double expected = pulls.stiffness_y_N_per_m * d - pulls.damping_y_Ns_per_m * v_up;  // 100 − 10000 N
+  ASSERT_LT(expected, 0.0);
+  const auto f = model::contact_force(pulls, level, model::ContactMode::kStick, 0.0, -d, 0.0, -d, 0.0, v_up);
+  EXPECT_NEAR(f.normal, expected, 1e-9);
+  EXPECT_NEAR(f.fy, expected, 1e-9);
+  const auto clamped =
+      model::contact_force(kContact, level, model::ContactMode::kStick, 0.0, -d, 0.0, -d, 0.0, v_up);
+  EXPECT_EQ(clamped.normal, 0.0);
+  // sliding while pulled: the friction's magnitude is μ |F_n|, against the slide either way
+  for (auto mode : {model::ContactMode::kSlideForward, model::ContactMode::kSlideBackward}) {
+    const double vt = mode == model::ContactMode::kSlideForward ? 0.5 : -0.5;
+    const auto s = model::contact_force(pulls, level, mode, 0.0, 0.0, 0.0, -d, vt, v_up);
+    EXPECT_NEAR(std::fabs(s.tangential), pulls.friction * std::fabs(expected), 1e-9);
+    EXPECT_LT(s.tangential * s.v_tangential, 0.0);
+  }
+  // pushing (moving down) the two laws agree exactly
+  const auto a = model::contact_force(pulls, level, model::ContactMode::kStick, 0.0, -d, 0.0, -d, 0.0, -0.1);
+  const auto b = model::contact_force(kContact, level, model::ContactMode::kStick, 0.0, -d, 0.0, -d, 0.0, -0.1);
+  EXPECT_EQ(a.normal, b.normal);
+  EXPECT_GT(a.normal, 0.0);
+  // in the air neither acts
+  const auto air = model::contact_force(pulls, level, model::ContactMode::kAir, 0.0, 0.0, 0.0, -d, 0.0, v_up);
+  EXPECT_EQ(air.fy, 0.0);
+}
+
 TEST(DynamicsContact, SlideForceIsFrictionOpposingTheSlide) {
   const model::Ground level{};
   const double depth = 0.003;

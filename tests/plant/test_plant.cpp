@@ -314,3 +314,63 @@ TEST(PlantNoTouchDown, MaskedPointsPassThroughTheGround) {
     }
   }
 }
+
+// contact.normal_damper_pulls (Eq. A1 unclamped): a stiff body standing 0.25 mm deep, thrown
+// upward at 0.3 m/s, leaves the ground. The damper's D_gy v = 3000 N exceeds the springs'
+// K_gy d = 250 N per point at once, so the unclamped law pulls every point until it is out
+// (an impulse of about (D_gy v − K_gy d / 2) · d / v per point), and the body leaves slower;
+// the clamped law never pulls, and the body leaves at the speed the springs give it. Both
+// run without stick–slide chattering (friction on |F_n|: the few events are the lift-offs).
+namespace {
+struct LiftOff {
+  double min_normal_N = 1e9;
+  double com_vy_m_per_s = 0.0;  // once every point is in the air
+  int events = 0;
+};
+LiftOff throw_up(bool pulls) {
+  const model::Model base = model::default_model();
+  const model::VecQd q0 = slope_posture(base, 0.0, 2.5e-4);
+  model::Model m = stiff_model(0.0, 0.5, q0);
+  m.contact.normal_damper_pulls = pulls;
+  plant::Plant p(m, plant::IntegratorSettings{});
+  model::VecQd qd = model::VecQd::Zero();
+  qd[model::kHipY] = 0.3;
+  plant::PlantState s = plant::make_state(m, q0, qd);
+  const model::PlantInput in;
+  LiftOff out;
+  for (int k = 0; k < 200; ++k) {
+    const auto r = p.advance(s, in, 1e-5);
+    EXPECT_EQ(r.status, plant::AdvanceStatus::kOk) << p.last_error();
+    out.events += r.events;
+    const auto terms = plant::evaluate_terms(m, s, in);
+    bool airborne = true;
+    for (int c = 0; c < model::kNumContacts; ++c) {
+      if (s.contact.mode[c] == model::ContactMode::kAir) continue;
+      airborne = false;
+      out.min_normal_N = std::fmin(out.min_normal_N, terms.contact[c].normal);
+    }
+    if (airborne) {
+      out.com_vy_m_per_s = model::com_velocity(m, s.x.head<kNq>(), s.x.tail<kNq>()).y();
+      return out;
+    }
+  }
+  ADD_FAILURE() << "still on the ground after 2 ms";
+  return out;
+}
+}  // namespace
+
+TEST(PlantContact, UnclampedNormalDamperPullsAtLiftOff) {
+  const LiftOff clamped = throw_up(false), pulls = throw_up(true);
+  EXPECT_GE(clamped.min_normal_N, 0.0);
+  EXPECT_LT(pulls.min_normal_N, -1000.0);  // −D_gy v + K_gy d ≈ −2750 N at the start
+  EXPECT_GT(clamped.com_vy_m_per_s, 0.2);
+  // the suction's impulse, estimated at the initial speed (the speed falls while it pulls, so
+  // the estimate is low): 4 points × (D_gy v − K_gy d / 2) · d / v over the body's mass
+  const model::Model m = model::default_model();
+  const double d = 2.5e-4, v = 0.3;
+  const double dv = 4.0 * (m.contact.damping_y_Ns_per_m * v - m.contact.stiffness_y_N_per_m * d / 2.0) * d / v /
+                    m.body.total_mass_kg();
+  EXPECT_NEAR(clamped.com_vy_m_per_s - pulls.com_vy_m_per_s, dv, 0.2 * dv);
+  EXPECT_LE(clamped.events, 8);
+  EXPECT_LE(pulls.events, 8);
+}
