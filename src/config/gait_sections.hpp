@@ -206,6 +206,9 @@ void visit(V& v, gait::ControllerSpec& c) {
   v.field("back_ball_force_limit", c.back_ball_force_limit, "in double support limit the back ball");
   v.field("push_off_on_ball", c.push_off_on_ball,
           "double support: linearize with the back heel off the ground (foot pivoting on its ball)");
+  v.field("push_off_front_ball_pinned", c.push_off_front_ball_pinned,
+          "double support: linearize with the front ball pinned where it is while it is still in the "
+          "air (the foot as if flat)");
   v.field("relax_stance_ankle_at_toe_off", c.relax_stance_ankle_at_toe_off,
           "not in the paper: the stance ankle's torque restarts from zero at toe-off (App. B's pendulum "
           "has no ankle moment); false: it holds the push-off's");

@@ -1,6 +1,9 @@
 #include "gait/biped_plant.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Cholesky>
 
 #include "plant/linearize.hpp"
 
@@ -105,6 +108,27 @@ void BipedPlant::outputs(const State& st, Eigen::Ref<Eigen::VectorXd> y) {
     y[static_cast<int>(i)] = output_value(model_, outputs_[i], s);
 }
 
+// The pinned points' springs and dampers in A (see set_linearize_pinned). Fixed-size: no
+// allocation.
+void BipedPlant::add_pinned_points(const plant::PlantState& s, Eigen::Ref<Eigen::MatrixXd> A_c) const {
+  if (std::find(pinned_.begin(), pinned_.end(), true) == pinned_.end()) return;
+  const model::VecQd q = s.x.head<kNq>();
+  const model::MatQd M = model::mass_matrix(model_, q);
+  const Eigen::LLT<model::MatQd> llt(M);
+  const model::Ground& g = model_.ground;
+  const Eigen::Vector2d t(g.tx(), g.ty()), n(g.nx(), g.ny());
+  const model::ContactParams& k = model_.contact;
+  const Eigen::Matrix2d K = k.stiffness_x_N_per_m * t * t.transpose() + k.stiffness_y_N_per_m * n * n.transpose();
+  const Eigen::Matrix2d D = k.damping_x_Ns_per_m * t * t.transpose() + k.damping_y_Ns_per_m * n * n.transpose();
+  for (int c = 0; c < model::kNumContacts; ++c) {
+    if (!pinned_[c] || s.contact.mode[c] != model::ContactMode::kAir) continue;
+    Eigen::Matrix<double, 2, kNq> J;
+    for (int i = 0; i < kNq; ++i) J.col(i) = model::contact_point_velocity(model_, q, model::VecQd::Unit(i), c);
+    A_c.block(kNq, 0, kNq, kNq) -= llt.solve(J.transpose() * K * J);
+    A_c.block(kNq, kNq, kNq, kNq) -= llt.solve(J.transpose() * D * J);
+  }
+}
+
 void BipedPlant::linearize(const State& st, const Eigen::Ref<const Eigen::VectorXd>& u,
                            Eigen::Ref<Eigen::MatrixXd> A_c, Eigen::Ref<Eigen::MatrixXd> B_c,
                            Eigen::Ref<Eigen::MatrixXd> C) {
@@ -127,6 +151,7 @@ void BipedPlant::linearize(const State& st, const Eigen::Ref<const Eigen::Vector
   }
   plant::linearize(model_, s.x, cs, in, lin);
   A_c = lin.A;
+  add_pinned_points(s, A_c);
   for (std::size_t i = 0; i < actuated_.size(); ++i) B_c.col(static_cast<int>(i)) = lin.B.col(actuated_[i]);
   // output Jacobian
   plant::PlantState p = s;

@@ -42,6 +42,15 @@ class BipedPlant : public control::ControlledPlant {
   // heel: push-off is the back foot pivoting on its ball, and a heel frozen in stick would
   // make the linear model's ankle push the body backwards (the flat-foot ankle strategy).
   void set_linearize_as_air(const std::array<bool, model::kNumContacts>& mask) { as_air_ = mask; }
+  // Contact points in the air that the LINEARIZATION treats as pinned where they are: a stick
+  // spring-damper (K_gx, K_gy, D_gx, D_gy along the ground's tangent and normal) anchored at
+  // the point, carrying no force at the linearization point, so that A gains
+  //   ∂q̈/∂q −= M⁻¹ Jᵀ K J,   ∂q̈/∂q̇ −= M⁻¹ Jᵀ D J      (J the point's 2 × 9 Jacobian)
+  // exactly the linearization of a touching point at rest. In double support the front ball
+  // before it lands (controller.push_off_front_ball_pinned): the foot lands flat within a
+  // few samples, but a ball frozen in the air lets the linear model turn the foot freely
+  // about its heel for the whole horizon.
+  void set_linearize_pinned(const std::array<bool, model::kNumContacts>& mask) { pinned_ = mask; }
   // Contact points that the PREDICTION (free and nonlinear step responses) lets pass through
   // the ground while they are in the air (plant::Plant::set_no_touch_down): the swing foot,
   // so that the free response agrees with the linearization, which has it in the air.
@@ -72,12 +81,14 @@ class BipedPlant : public control::ControlledPlant {
   static double output_value(const model::Model& m, const ResolvedOutput& o, const plant::PlantState& s);
 
  private:
+  void add_pinned_points(const plant::PlantState& s, Eigen::Ref<Eigen::MatrixXd> A_c) const;
   const model::Model& model_;
   plant::Plant plant_;
   std::vector<int> actuated_;
   std::vector<ResolvedOutput> outputs_;
   std::array<bool, 2> stance_{};
   std::array<bool, model::kNumContacts> as_air_{};
+  std::array<bool, model::kNumContacts> pinned_{};
   std::array<bool, model::kNumContacts> until_touch_down_{};
   bool any_until_touch_down_ = false;
   plant::EventBuffer events_;  // the touch-downs of one advance (fixed capacity: no allocation)

@@ -25,7 +25,7 @@ struct ControlStep::Impl {
   // the last sample's outputs and contact flags (free-response reuse needs them unchanged)
   std::vector<ResolvedOutput> last_padded;
   std::array<bool, 2> last_stance{};
-  std::array<bool, model::kNumContacts> last_as_air{}, last_in_air{};
+  std::array<bool, model::kNumContacts> last_as_air{}, last_in_air{}, last_pinned{};
 
   static control::QdmcSettings settings_of(const ControllerSpec& s) {
     control::QdmcSettings q;
@@ -116,13 +116,16 @@ bool ControlStep::step(const BipedState& state, Eigen::VectorXd& u, const Sample
     I.obj.input_weight[static_cast<int>(i)] = p.torque_weight[act[i]];
   }
   I.qdmc.set_outputs_unchanged(I.last_padded == I.padded && I.last_stance == p.stance &&
-                               I.last_as_air == p.linearize_as_air && I.last_in_air == p.predict_in_air);
+                               I.last_as_air == p.linearize_as_air && I.last_in_air == p.predict_in_air &&
+                               I.last_pinned == p.linearize_pinned);
   I.last_padded = I.padded;  // same size after the first sample: no allocation
   I.last_stance = p.stance;
   I.last_as_air = p.linearize_as_air;
+  I.last_pinned = p.linearize_pinned;
   I.last_in_air = p.predict_in_air;
   I.plant.set_outputs(I.padded, p.stance);
   I.plant.set_linearize_as_air(p.linearize_as_air);
+  I.plant.set_linearize_pinned(p.linearize_pinned);
   I.plant.set_predict_in_air(p.predict_in_air);
   I.plant.set_predict_until_touch_down(p.predict_until_touch_down);
   I.qdmc.set_min_horizon(p.min_horizon);

@@ -40,6 +40,7 @@ struct SampleProblem {
   int horizon = 1;
   std::array<bool, 2> stance{};  // legs bearing weight (phase-dependent passive joints)
   std::array<bool, model::kNumContacts> linearize_as_air{};  // see BipedPlant::set_linearize_as_air
+  std::array<bool, model::kNumContacts> linearize_pinned{};  // see BipedPlant::set_linearize_pinned
   std::array<bool, model::kNumContacts> predict_in_air{};    // see BipedPlant::set_predict_in_air
   std::array<bool, model::kNumContacts> predict_until_touch_down{};  // see BipedPlant::set_predict_until_touch_down
   std::array<double, model::kNumJoints> move_suppression{};  // λ of each joint this sample (Eq. 11b)

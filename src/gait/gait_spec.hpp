@@ -158,6 +158,9 @@ struct ControllerSpec {
   bool push_off_force_limits = true;   // the force limits also in double support
   bool back_ball_force_limit = true;   // in double support limit the back ball's force (it lifts off at toe-off)
   bool push_off_on_ball = true;  // double support: linearize with the back heel off the ground
+  // double support: linearize with the front ball pinned where it is while it is still in the
+  // air (BipedPlant::set_linearize_pinned; not in the paper, off: session 22)
+  bool push_off_front_ball_pinned = false;
   bool relax_swing_leg_at_toe_off = true;  // the swing leg's torques restart from zero at toe-off
   // Not in the paper: the stance ankle's torque restarts from zero at toe-off too, instead of
   // holding the front ankle's push-off torque into the swing (where no objective asks for

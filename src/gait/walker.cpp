@@ -407,6 +407,8 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
     prob.predict_until_touch_down = swing_foot_if(in_swing && ctrl.swing_prediction_ends_at_touch_down);
     prob.linearize_as_air = swing_foot_if(in_swing && ctrl.swing_ends_at_rest);
     if (!in_swing && ctrl.push_off_on_ball) prob.linearize_as_air[model::heel_of(swing)] = true;
+    prob.linearize_pinned = {};
+    if (!in_swing && ctrl.push_off_front_ball_pinned) prob.linearize_pinned[model::ball_of(stance)] = true;
     prob.move_suppression = move_suppression_of(ctrl, !in_swing, stance);
     prob.torque_weight = torque_weight_of(ctrl, !in_swing, stance);
     prob.step_response = phase == Phase::kSwing ? ctrl.step_response : ctrl.push_off_step_response;

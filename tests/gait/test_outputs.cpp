@@ -307,5 +307,48 @@ TEST(GaitOutputs, PredictionUntilTouchDownStopsAtTheLandingAndHoldsThere) {
   for (int i = 0; i < model::kNx; ++i) EXPECT_EQ(again.s.x[i], free.s.x[i]) << i;
 }
 
+// BipedPlant::set_linearize_pinned: a point in the air, pinned, linearizes as the same point
+// touching the ground at rest (stick, anchored where it is, carrying no force). The standing
+// body 1 µm deep at rest: its four points carry about 1 N each, so a stick point differs from
+// the zero-force pin only by that force's own terms (∂Jᵀ/∂q · 1 N against K_gy = 1e6 N/m).
+// A touching point ignores the mask.
+TEST(GaitOutputs, PinnedPointLinearizesAsAPointAtRestOnTheGround) {
+  const model::Model m = model::default_model();
+  gait::BipedPlant plant(m, plant::IntegratorSettings{});
+  gait::Roles roles;
+  roles.stance_or_front = model::kRight;
+  roles.swing_or_back = model::kLeft;
+  gait::OutputSpec o;
+  ASSERT_TRUE(gait::parse_output_name("trunk_angle", o));
+  plant.set_outputs({gait::resolve(o, roles)}, {true, true});
+  gait::BipedState st;
+  st.s = plant::make_state(m, model::standing_posture(m, -1e-6), model::VecQd::Zero());
+  for (int c = 0; c < model::kNumContacts; ++c) {
+    st.s.contact.mode[c] = model::ContactMode::kStick;
+    const Eigen::Vector2d p = model::contact_point_position(m, st.s.x.head<model::kNq>(), c);
+    st.s.contact.anchor_x[c] = p.x();
+    st.s.contact.anchor_y[c] = p.y();
+  }
+  const int nu = plant.num_inputs();
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
+  Eigen::MatrixXd A_stick(model::kNx, model::kNx), A_air(model::kNx, model::kNx), A_pin(model::kNx, model::kNx),
+      A_masked(model::kNx, model::kNx), B(model::kNx, nu), C(1, model::kNx);
+  plant.linearize(st, u, A_stick, B, C);
+  std::array<bool, model::kNumContacts> mask{};
+  mask[model::kBallL] = true;
+  plant.set_linearize_pinned(mask);
+  plant.linearize(st, u, A_masked, B, C);  // touching: the mask does nothing
+  gait::BipedState air = st;
+  air.s.contact.mode[model::kBallL] = model::ContactMode::kAir;
+  plant.linearize(air, u, A_pin, B, C);
+  plant.set_linearize_pinned({});
+  plant.linearize(air, u, A_air, B, C);
+
+  EXPECT_EQ((A_masked - A_stick).cwiseAbs().maxCoeff(), 0.0);
+  const double pin_size = (A_stick - A_air).cwiseAbs().maxCoeff();
+  EXPECT_GT(pin_size, 1e4);  // the ball's springs are in A: K_gy / (the foot's mass) ~ 1e6
+  EXPECT_LE((A_pin - A_stick).cwiseAbs().maxCoeff(), 1e-6 * pin_size);
+}
+
 }  // namespace
 }  // namespace biped
