@@ -250,6 +250,8 @@ controller:
   back_heel_force_limit: false   # in double support also limit the back heel
   back_ball_force_limit: true    # in double support limit the back ball (it lifts at toe-off)
   push_off_on_ball: true     # double support: linearize with the back heel off the ground
+  push_off_front_ball_pinned: false  # double support: linearize with the front ball pinned where it
+                             # is until it lands (the foot as if flat; session 22: 0 of 169 walk)
   relax_swing_leg_at_toe_off: true   # the swing leg's torques restart from zero at toe-off
   relax_stance_ankle_at_toe_off: false  # not in the paper: the stance ankle's too (App. B's
                              # pendulum has no ankle moment); false: it holds the push-off's
