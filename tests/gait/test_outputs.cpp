@@ -220,15 +220,21 @@ TEST(GaitOutputs, CenterOfPressureIsTheForceWeightedPointAheadOfTheAnkle) {
 namespace biped {
 namespace {
 
+// The right leg stance (or front), the left swing (or back).
+gait::Roles right_stance() {
+  gait::Roles roles;
+  roles.stance_or_front = model::kRight;
+  roles.swing_or_back = model::kLeft;
+  return roles;
+}
+
 // BipedPlant::linearize's output Jacobian: the rows it writes in closed form (joint flexion,
 // segment angle, segment rate, joint rate) against central differences of output_value over
 // every state, at random states (the rows done by differences are those differences).
 TEST(GaitOutputs, ClosedFormOutputJacobianRowsMatchDifferences) {
   const model::Model m = model::default_model();
   gait::BipedPlant plant(m, plant::IntegratorSettings{});
-  gait::Roles roles;
-  roles.stance_or_front = model::kRight;
-  roles.swing_or_back = model::kLeft;
+  const gait::Roles roles = right_stance();
   std::vector<gait::ResolvedOutput> outs;
   for (const char* name : {"swing_knee_flexion", "stance_ankle_dorsiflexion", "trunk_angle", "swing_thigh_angle",
                            "stance_foot_rate", "swing_hip_rate", "swing_knee_rate", "stance_ankle_rate"}) {
@@ -315,9 +321,7 @@ TEST(GaitOutputs, PredictionUntilTouchDownStopsAtTheLandingAndHoldsThere) {
 TEST(GaitOutputs, PinnedPointLinearizesAsAPointAtRestOnTheGround) {
   const model::Model m = model::default_model();
   gait::BipedPlant plant(m, plant::IntegratorSettings{});
-  gait::Roles roles;
-  roles.stance_or_front = model::kRight;
-  roles.swing_or_back = model::kLeft;
+  const gait::Roles roles = right_stance();
   gait::OutputSpec o;
   ASSERT_TRUE(gait::parse_output_name("trunk_angle", o));
   plant.set_outputs({gait::resolve(o, roles)}, {true, true});
