@@ -17,9 +17,10 @@
 // paper writes it has no clamp, only the switch l(d) of A4, so while a point penetrates and
 // moves up faster than K_gy |d| / D_gy its damper pulls it down (a suction at every lift-off,
 // up to D_gy v_n). With the option F_n = −K_gy d − D_gy v_n whenever the point touches, and
-// friction acts on |F_n| (A2's test reads |F_gx / F_gy| ≤ μ, A3 takes the magnitude), so that
-// a pulling point neither pushes along its slide nor chatters between stick and slide. With
-// the clamp |F_n| = F_n and nothing changes.
+// friction acts on |F_n|: A2's test, |F_gx / F_gy| ≤ μ, is on magnitudes already; A3's
+// μ F_gy m(ẋ) would push a pulled point along its slide, so we take μ |F_gy| against it. A
+// pulling point then neither pushes along its slide nor chatters between stick and slide.
+// With the clamp |F_n| = F_n and nothing changes.
 //
 // Deviation (generalization): on a slope the spring acts along the ground normal and the
 // friction along the tangent, not vertically and horizontally as written in App. A. With
