@@ -154,6 +154,7 @@ physics:
   gravity: 9.81              # m/s², in [0, 100]: gravitational acceleration, along −y
   joint_damping: true        # bool: false, no passive joint damping (energy tests)
   joint_stops: true          # bool: false, no range-of-motion stops (tests)
+  riener_edrich: none        # none, hips_knees, ankles or all: Riener & Edrich's (1999) human passive moments added to Table C1's
 
 # ---- integrator (SUNDIALS CVODE, BDF, dense direct solver; src/plant/settings.hpp) ----------
 integrator:

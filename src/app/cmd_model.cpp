@@ -24,6 +24,17 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
+// physics.riener_edrich's names, as the config spells them
+const char* human_passive_name(model::HumanPassiveJoints h) {
+  switch (h) {
+    case model::HumanPassiveJoints::kNone: return "none";
+    case model::HumanPassiveJoints::kHipsKnees: return "hips_knees";
+    case model::HumanPassiveJoints::kAnkles: return "ankles";
+    case model::HumanPassiveJoints::kAll: return "all";
+  }
+  return "?";
+}
+
 std::string to_json(const config::RunConfig& c) {
   const model::BodyParams& b = c.model.body;
   std::string s = "{\n";
@@ -78,6 +89,7 @@ std::string to_json(const config::RunConfig& c) {
       json::number(k.stiffness_x_N_per_m), json::number(k.stiffness_y_N_per_m),
       json::number(k.damping_x_Ns_per_m), json::number(k.damping_y_Ns_per_m), json::number(k.friction),
       json::boolean(k.normal_damper_pulls), json::boolean(k.enabled));
+  s += fmt::format("  \"riener_edrich\": {},\n", json::string(human_passive_name(c.model.riener_edrich)));
   s += fmt::format("  \"ground_slope\": {},\n", json::number(c.model.ground.slope));
   s += fmt::format("  \"gravity_m_per_s2\": {}\n", json::number(c.model.gravity_m_per_s2));
   s += "}\n";
@@ -128,6 +140,8 @@ std::string to_table(const config::RunConfig& c) {
                      j.neutral_rad * kRadToDeg, range, j.stop_stiffness_Nm_per_rad, stance);
   }
 
+  s += fmt::format("\nhuman passive moments (Riener & Edrich 1999, added to K): {}\n",
+                   human_passive_name(c.model.riener_edrich));
   s += fmt::format("\ntotal mass       {:.2f} kg\n", b.total_mass_kg());
   s += fmt::format("standing height  {:.3f} m   (sole to the top of the head, neutral posture)\n",
                    b.standing_height_m());

@@ -142,6 +142,16 @@ void visit_physics(V& v, model::Model& m) {
   v.field("joint_damping", m.joint_damping,
           "false: no passive joint damping (energy-conservation tests)");
   v.field("joint_stops", m.joint_stops, "false: no range-of-motion stops (tests)");
+  v.choice("riener_edrich", m.riener_edrich,
+           Choices<model::HumanPassiveJoints>{
+               {"none", model::HumanPassiveJoints::kNone, "Table C1's springs and the soft stops only"},
+               {"hips_knees", model::HumanPassiveJoints::kHipsKnees,
+                "at the hips and knees, the joints for which the paper takes passive moments from "
+                "human data (Yoon & Mansour 1982, Mansour & Audu 1986)"},
+               {"ankles", model::HumanPassiveJoints::kAnkles, "at the ankles only"},
+               {"all", model::HumanPassiveJoints::kAll, "at every joint"}},
+           "Riener & Edrich's (1999) passive moments from human data, coupled across each leg's "
+           "joints, added to Table C1's springs: a stand-in for the paper's (joints.hpp)");
 }
 
 // ---- plant ----

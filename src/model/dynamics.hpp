@@ -179,11 +179,26 @@ inline void mass_and_forces(const Model& model, const VecQ<T>& q, const VecQ<T>&
     }
   }
   // joints: active torque plus passive structures
+  std::array<T, kNumJoints> coupled{};
+  const bool human_passive = model.riener_edrich != HumanPassiveJoints::kNone;
+  if (human_passive) {
+    for (int side = 0; side < 2; ++side) {
+      const LegPassiveMoments<T> re =
+          riener_edrich_moments(joint_angle(q, joint_of(side, 0)), joint_angle(q, joint_of(side, 1)),
+                                joint_angle(q, joint_of(side, 2)));
+      const bool hips_knees = model.riener_edrich != HumanPassiveJoints::kAnkles;
+      const bool ankles = model.riener_edrich != HumanPassiveJoints::kHipsKnees;
+      coupled[joint_of(side, 0)] = hips_knees ? re.hip : T(0.0);
+      coupled[joint_of(side, 1)] = hips_knees ? re.knee : T(0.0);
+      coupled[joint_of(side, 2)] = ankles ? re.ankle : T(0.0);
+    }
+  }
   for (int j = 0; j < kNumJoints; ++j) {
     const T th = joint_angle(q, j);
     const T thd = joint_angle(qd, j);
     const bool stance = in.stance[j / 3];
-    const T mp = passive_moment(model.joints[j], th, thd, stance, model.joint_damping, model.joint_stops);
+    T mp = passive_moment(model.joints[j], th, thd, stance, model.joint_damping, model.joint_stops);
+    if (human_passive) mp += coupled[j];
     if (terms) terms->passive_moment_Nm[j] = mp;
     const T mj = mp + (model.joints[j].actuated ? in.torque_Nm[j] : 0.0);
     f[angle_coord(kJointDistal[j])] += mj;

@@ -94,6 +94,45 @@ inline T passive_moment(const JointParams& j, const T& theta, const T& theta_dot
   return m;
 }
 
+// Riener & Edrich (1999), J. Biomech. 32:539–544 (REFERENCE.md §3): passive moments measured
+// on human subjects, coupled across the joints of a leg by the two-joint muscles. With their
+// angles in degrees (hip φH and knee φK + in flexion, ankle φA + in plantarflexion) and each
+// moment + in the direction of its own angle, N m:
+//
+//   M_H = exp(1.4655 − 0.0034 φK − 0.0750 φH) − exp(1.3403 − 0.0226 φK + 0.0305 φH) + 8.072
+//   M_K = exp(1.800 − 0.0460 φA − 0.0352 φK + 0.0217 φH)
+//       − exp(−3.971 − 0.0004 φA + 0.0495 φK − 0.0128 φH) − 4.820 + exp(2.220 − 0.150 φK)
+//   M_A = exp(2.1016 − 0.0843 φA − 0.0176 φK) − exp(−7.9763 + 0.1949 φA + 0.0008 φK) − 1.792
+//
+// In types.hpp's convention (hip θ + flexion, knee θ − flexion, ankle θ + dorsiflexion; a
+// moment + towards increasing θ): φH = θ_hip, φK = −θ_knee, φA = −θ_ankle (degrees), and the
+// moments on hip, knee and ankle are +M_H, −M_K, −M_A. Not in the paper: a stand-in for the
+// nonlinear passive structures it takes from human data (Yoon & Mansour 1982, Mansour &
+// Audu 1986), whose coefficients we do not have. They are whole moments, non-zero at the
+// neutral posture (+8.6, +10.4, +6.4 N m in their convention), and are added to Table C1's
+// springs as the paper adds its human-data structures (`physics.riener_edrich`: none,
+// hips_knees, ankles or all; none by default). They are not the gradient of a potential (the
+// coupling terms are not symmetric), so no energy is defined for them.
+template <typename T>
+struct LegPassiveMoments {
+  T hip, knee, ankle;  // N m, types.hpp's convention
+};
+
+template <typename T>
+inline LegPassiveMoments<T> riener_edrich_moments(const T& hip_rad, const T& knee_rad,
+                                                  const T& ankle_rad) {
+  using std::exp;
+  constexpr double kToDeg = 180.0 / M_PI;
+  const T pH = hip_rad * kToDeg;
+  const T pK = -knee_rad * kToDeg;
+  const T pA = -ankle_rad * kToDeg;
+  const T mH = exp(1.4655 - 0.0034 * pK - 0.0750 * pH) - exp(1.3403 - 0.0226 * pK + 0.0305 * pH) + 8.072;
+  const T mK = exp(1.800 - 0.0460 * pA - 0.0352 * pK + 0.0217 * pH) -
+               exp(-3.971 - 0.0004 * pA + 0.0495 * pK - 0.0128 * pH) - 4.820 + exp(2.220 - 0.150 * pK);
+  const T mA = exp(2.1016 - 0.0843 * pA - 0.0176 * pK) - exp(-7.9763 + 0.1949 * pA + 0.0008 * pK) - 1.792;
+  return {mH, -mK, -mA};
+}
+
 // Potential energy stored in a joint's spring and stops (for energy checks).
 double passive_energy(const JointParams& j, double theta, bool stance, bool with_stops);
 

@@ -9,6 +9,8 @@
 
 namespace biped::model {
 
+enum class HumanPassiveJoints { kNone, kHipsKnees, kAnkles, kAll };
+
 struct Model {
   BodyParams body;
   std::array<JointParams, kNumJoints> joints;
@@ -18,6 +20,10 @@ struct Model {
   // Switches for tests of invariants (energy, momentum); all on for walking.
   bool joint_damping = true;
   bool joint_stops = true;
+  // Riener & Edrich's passive moments from human data added to Table C1's (joints.hpp), at
+  // no joint, at the hips and knees (the joints for which the paper cites human data), at
+  // the ankles only, or at every joint; none: the paper's linear springs and our soft stops.
+  HumanPassiveJoints riener_edrich = HumanPassiveJoints::kNone;
 };
 
 // The default model: Winter's body scaled to the given mass and height, Table C1 joints,

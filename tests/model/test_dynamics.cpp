@@ -863,3 +863,84 @@ TEST(DynamicsJoints, PassiveEnergyIsTheNegativeIntegralOfTheConservativeMoment) 
     }
   }
 }
+
+// ---- Riener & Edrich's passive moments (physics.riener_edrich) ----------------------------
+
+// At the neutral posture the moments are the ones REFERENCE.md §3 prints for their
+// convention (+8.6, +10.4, +6.4 N m: e^1.4655 − e^1.3403 + 8.072 and so on, the
+// exponentials evaluated to 7 digits outside this code), with
+// types.hpp's signs: + on the hip (flexion), − on the knee and ankle (knee flexion and ankle
+// plantarflexion are their + directions and our −).
+TEST(DynamicsJoints, RienerEdrichAtNeutralAreThePrintedMomentsInOurSigns) {
+  const auto re = model::riener_edrich_moments(0.0, 0.0, 0.0);
+  EXPECT_NEAR(re.hip, 4.329708 - 3.820189 + 8.072, 1e-5);                  // 8.5815
+  EXPECT_NEAR(re.knee, -(6.049647 - 0.018855 - 4.820 + 9.207331), 1e-5);  // −10.4181
+  EXPECT_NEAR(re.ankle, -(8.179246 - 0.000344 - 1.792), 1e-5);            // −6.3869
+}
+
+// The directions a physiologist expects: a joint pushed towards the end of its range is
+// pushed back, harder the further it goes; and the two-joint muscles couple the joints
+// (the gastrocnemius: a dorsiflexed ankle flexes the knee; the hamstrings: a flexed hip
+// with a straight knee flexes the knee and extends the hip).
+TEST(DynamicsJoints, RienerEdrichPushesBackAtTheEndsOfTheRangeAndCouplesTheJoints) {
+  constexpr double d = M_PI / 180.0;
+  const auto at = [](double h, double k, double a) { return model::riener_edrich_moments(h * d, k * d, a * d); };
+  // hip extended 20°, 30°: flexion moments (+), growing
+  EXPECT_GT(at(-20, 0, 0).hip, at(0, 0, 0).hip + 10.0);
+  EXPECT_GT(at(-30, 0, 0).hip, at(-20, 0, 0).hip);
+  // hip flexed 60° with the knee straight (hamstrings stretched): an extension moment
+  EXPECT_LT(at(60, 0, 0).hip, -10.0);
+  // knee hyperextended 5° (θ > 0): a flexion moment (our −), larger than at 0°
+  EXPECT_LT(at(0, 5, 0).knee, at(0, 0, 0).knee - 5.0);
+  // knee flexed 120°: an extension moment (+)
+  EXPECT_GT(at(0, -120, 0).knee, 10.0);
+  // ankle dorsiflexed 20°: a plantarflexion moment (−) of tens of N m; plantarflexed 40°: +
+  EXPECT_LT(at(0, 0, 20).ankle, -30.0);
+  EXPECT_GT(at(0, 0, -40).ankle, 0.0);
+  // gastrocnemius: dorsiflexion adds knee flexion (−) and knee extension adds plantarflexion
+  EXPECT_LT(at(0, -20, 15).knee, at(0, -20, 0).knee);
+  EXPECT_LT(at(0, 0, 15).ankle, at(0, -40, 15).ankle);
+  // hamstrings: hip flexion adds knee flexion (−) with the knee near straight
+  EXPECT_LT(at(60, -5, 0).knee, at(0, -5, 0).knee);
+}
+
+// In the equations of motion the moments act as joint torques do (+ on the distal segment,
+// − on the proximal one), on every joint, actuated or not, and they are recorded with the
+// passive moments; `hips_knees` leaves the ankles to Table C1's spring alone, `ankles` the
+// hips and knees.
+TEST(DynamicsJoints, RienerEdrichMomentsEnterTheEquationsAsJointTorques) {
+  model::Model off = model::default_model();
+  off.joints[model::kKneeL].actuated = false;
+  using H = model::HumanPassiveJoints;
+  for (const H which : {H::kAll, H::kHipsKnees, H::kAnkles}) {
+    model::Model on = off;
+    on.riener_edrich = which;
+    std::mt19937 rng(23);
+    for (int trial = 0; trial < 5; ++trial) {
+      const RandomState s = random_state(rng, 20.0);
+      MatQd M0, M1;
+      VecQd f0, f1;
+      model::DynamicsTerms<double> t0, t1;
+      model::mass_and_forces(off, s.q, s.qd, model::ContactState{}, s.in, M0, f0, &t0);
+      model::mass_and_forces(on, s.q, s.qd, model::ContactState{}, s.in, M1, f1, &t1);
+      EXPECT_EQ(M0, M1);
+      std::array<double, model::kNumJoints> re{};
+      for (int side = 0; side < 2; ++side) {
+        const auto m = model::riener_edrich_moments(model::joint_angle(s.q, model::joint_of(side, 0)),
+                                                    model::joint_angle(s.q, model::joint_of(side, 1)),
+                                                    model::joint_angle(s.q, model::joint_of(side, 2)));
+        re[model::joint_of(side, 0)] = which != H::kAnkles ? m.hip : 0.0;
+        re[model::joint_of(side, 1)] = which != H::kAnkles ? m.knee : 0.0;
+        re[model::joint_of(side, 2)] = which != H::kHipsKnees ? m.ankle : 0.0;
+        // so that the zeros above are real differences
+        EXPECT_GT(std::fmin(std::fabs(m.hip), std::fmin(std::fabs(m.knee), std::fabs(m.ankle))), 0.01);
+      }
+      // joint angles up to ±120° here: the exponentials reach 1e8 N m, so relative tolerances
+      double scale = 1.0;
+      for (const double r : re) scale = std::fmax(scale, std::fabs(r));
+      for (int j = 0; j < model::kNumJoints; ++j)
+        EXPECT_NEAR(t1.passive_moment_Nm[j] - t0.passive_moment_Nm[j], re[j], 1e-12 * scale) << model::kJointNames[j];
+      EXPECT_LE((f1 - f0 - ref_torque_force(re)).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    }
+  }
+}

@@ -148,6 +148,38 @@ TEST(LinearizeAutodiff, MatchesCentralDifferencesInAllContactModes) {
   }
 }
 
+// The same check with Riener & Edrich's passive moments on (physics.riener_edrich): their
+// exponentials of the joint angles reach the Jacobian through AD as the rest does.
+TEST(LinearizeAutodiff, MatchesCentralDifferencesWithRienerEdrichMoments) {
+  model::Model m = model::default_model();
+  m.riener_edrich = model::HumanPassiveJoints::kAll;
+  std::mt19937 rng(2025);
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double h_q = std::cbrt(eps), h_qd = 1e-4;
+  for (Scenario sc : {Scenario::kStick, Scenario::kAir}) {
+    for (int n = 0; n < 5; ++n) {
+      const Point p = make_point(m, rng, sc);
+      plant::Linearization ad, fd, off;
+      plant::linearize(m, p.x, p.cs, p.in, ad);
+      plant::linearize_fd(m, p.x, p.cs, p.in, fd);
+      model::Model m_off = m;
+      m_off.riener_edrich = model::HumanPassiveJoints::kNone;
+      plant::linearize(m_off, p.x, p.cs, p.in, off);
+      // the moments do show: their stiffness is tens of N m/rad against Table C1's 5–58
+      EXPECT_GT((ad.A.leftCols<kNq>() - off.A.leftCols<kNq>()).cwiseAbs().maxCoeff(), 1.0) << name(sc);
+      const model::MatQd M = model::mass_matrix(m, p.x.head<kNq>());
+      const double Minv = 1.0 / Eigen::SelfAdjointEigenSolver<model::MatQd>(M).eigenvalues()[0];
+      const double rounding = 10.0 * eps * Minv * (M * ad.f.tail<kNq>()).cwiseAbs().maxCoeff();
+      for (int k = 0; k < kNx; ++k) {
+        const double h = (k < kNq ? h_q : h_qd) * std::fmax(1.0, std::fabs(p.x[k]));
+        const double err = (ad.A.col(k) - fd.A.col(k)).cwiseAbs().maxCoeff();
+        EXPECT_LE(err, 1e-8 * ad.A.col(k).cwiseAbs().maxCoeff() + rounding / h)
+            << name(sc) << " state " << n << " column " << k;
+      }
+    }
+  }
+}
+
 // The contact columns are really exercised: in stick, q̈ depends on the hip's horizontal
 // position through the tangential springs (∂q̈/∂x_hip of order K_gx / m_foot); in flight it
 // does not depend on it at all (translation invariance), exactly.
