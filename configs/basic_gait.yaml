@@ -6,12 +6,19 @@
 #   build/biped simulate configs/basic_gait.yaml --json
 #
 # Status (see README "Walking"): from this start the controller walks all 10 cycles, as it
-# does from 139 of 169 starts (121 before session 18; 1.1-1.4 m/s x 12-18 deg,
+# does from 157 of 169 starts (139 before session 23, 121 before session 18; 1.1-1.4 m/s x 12-18 deg,
 # scripts/walk_robustness.py; the closed loop is chaotic, so one walk is one sample). The start is session 4's walking start
 # (1.25 m/s x 15 deg, which the experiments keep) moved to 1.275 m/s in session 9: with the
 # thigh-rate objective 1.25 m/s walks in one of two rounding-level variants and falls after 7
 # steps in the other, and 1.275 is its nearest neighbour on the 169-start grid that walks in
 # both (so do all eight neighbours of 1.25 x 15). The paper does not give its initial state.
+# Passive joint structures (README "Human passive joint moments", session 23): Riener &
+# Edrich's (1999) passive moments from human data at every joint, added to Table C1's springs,
+# as the paper adds its own human-data structures (Yoon & Mansour 1982, Mansour & Audu 1986,
+# whose coefficients we do not have). Over 169 starts 157 walk (none: 139), in both
+# rounding-level variants (156 against 134), with no flights and half the stride change.
+physics:
+  riener_edrich: all
 controller:
   type: qdmc
   sample_time: 0.015         # s (not given by the paper): README "Walking", 49 starts: 0.01 4.0, 0.015 9.7-10.0,

@@ -14,6 +14,8 @@ joints:                      # CHANGED
     actuated: false
     stiffness: 173           # N m/rad
     damping: 0.88            # N m s/rad
+physics:
+  riener_edrich: all         # as configs/basic_gait.yaml (session 23)
 controller:
   type: qdmc
   sample_time: 0.015         # s (not given by the paper): README "Walking", 49 starts: 0.01 4.0, 0.015 9.7-10.0,

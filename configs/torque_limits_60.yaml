@@ -8,6 +8,8 @@
 # scripts/reproduce.sh runs it and compares it with the paper (output/reproduction.md).
 #
 #   build/biped simulate configs/torque_limits_60.yaml --json
+physics:
+  riener_edrich: all         # as configs/basic_gait.yaml (session 23)
 controller:
   type: qdmc
   sample_time: 0.015         # s (not given by the paper): README "Walking", 49 starts: 0.01 4.0, 0.015 9.7-10.0,

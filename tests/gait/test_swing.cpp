@@ -24,6 +24,7 @@ gait::WalkResult first_swing(const std::function<void(gait::ControllerSpec&)>& o
   c.controller.qdmc.stance_force_limits = true;  // session 3's basic gait, where this was measured
   c.controller.qdmc.stance_move_suppression[0] = std::nullopt;  // its stance hip: λ as the hips' (1)
   c.controller.qdmc.sample_time_s = 0.03;
+  c.model.riener_edrich = model::HumanPassiveJoints::kNone;  // its model: no human passive moments
   option(c.controller.qdmc);
   gait::WalkSettings ws;
   ws.max_duration_s = 0.55;
