@@ -232,7 +232,8 @@ using MatQd = MatQ<double>;
 MatQd mass_matrix(const Model& model, const VecQd& q);
 // Segment by segment: Σ ½ m |v_com|² + ½ I φ̇² (independent of M, for tests).
 double kinetic_energy_segments(const Model& model, const VecQd& q, const VecQd& qd);
-// Gravity plus the joints' springs and stops (contact springs excluded).
+// Gravity plus the joints' springs and stops (contact springs and Riener & Edrich's moments,
+// which have no potential, excluded).
 double potential_energy(const Model& model, const VecQd& q, const PlantInput& in);
 // Whole-body centre of mass and its velocity.
 Eigen::Vector2d com_position(const Model& model, const VecQd& q);

@@ -111,8 +111,10 @@ inline T passive_moment(const JointParams& j, const T& theta, const T& theta_dot
 // Audu 1986), whose coefficients we do not have. They are whole moments, non-zero at the
 // neutral posture (+8.6, +10.4, +6.4 N m in their convention), and are added to Table C1's
 // springs as the paper adds its human-data structures (`physics.riener_edrich`: none,
-// hips_knees, ankles or all; none by default). They are not the gradient of a potential (the
-// coupling terms are not symmetric), so no energy is defined for them.
+// hips_knees, ankles or all; none in the built-in defaults, all in configs/basic_gait.yaml
+// and the experiments since session 23). They are not the gradient of a potential (the
+// coupling terms are not symmetric), so no energy is defined for them and
+// potential_energy() leaves them out.
 template <typename T>
 struct LegPassiveMoments {
   T hip, knee, ankle;  // N m, types.hpp's convention
