@@ -182,12 +182,12 @@ inline void mass_and_forces(const Model& model, const VecQ<T>& q, const VecQ<T>&
   std::array<T, kNumJoints> coupled{};
   const bool human_passive = model.riener_edrich != HumanPassiveJoints::kNone;
   if (human_passive) {
+    const bool hips_knees = model.riener_edrich != HumanPassiveJoints::kAnkles;
+    const bool ankles = model.riener_edrich != HumanPassiveJoints::kHipsKnees;
     for (int side = 0; side < 2; ++side) {
       const LegPassiveMoments<T> re =
           riener_edrich_moments(joint_angle(q, joint_of(side, 0)), joint_angle(q, joint_of(side, 1)),
                                 joint_angle(q, joint_of(side, 2)));
-      const bool hips_knees = model.riener_edrich != HumanPassiveJoints::kAnkles;
-      const bool ankles = model.riener_edrich != HumanPassiveJoints::kHipsKnees;
       coupled[joint_of(side, 0)] = hips_knees ? re.hip : T(0.0);
       coupled[joint_of(side, 1)] = hips_knees ? re.knee : T(0.0);
       coupled[joint_of(side, 2)] = ankles ? re.ankle : T(0.0);

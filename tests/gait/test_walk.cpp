@@ -29,6 +29,8 @@ gait::WalkResult walk_for(const config::RunConfig& c, double duration_s) {
   return gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
 }
 gait::WalkResult first_steps(double duration_s) { return walk_for(basic_config(), duration_s); }
+// The model of the tests written before session 23: no human passive moments.
+void without_human_passive(config::RunConfig& c) { c.model.riener_edrich = model::HumanPassiveJoints::kNone; }
 gait::WalkResult basic_walk(const std::function<void(config::RunConfig&)>& edit, double duration_s) {
   config::RunConfig c = basic_config();
   edit(c);
@@ -114,7 +116,7 @@ TEST(GaitWalk, RelaxedStanceAnkleRestartsFromZeroAtToeOff) {
         [on](config::RunConfig& c) {
           c.controller.qdmc.relax_stance_ankle_at_toe_off = on;
           c.gait.stance_foot_flat_weight = 100.0;  // where the push-off leaves a large ankle torque
-          c.model.riener_edrich = model::HumanPassiveJoints::kNone;  // the model it was measured on
+          without_human_passive(c);  // the model it was measured on
         },
         0.75);
   };
@@ -174,12 +176,11 @@ TEST(GaitWalk, SamplesStartAtTheHeelContactWhenAsked) {
   };
   // on the model of session 16, without the human passive moments: with them (session 23) the
   // back toe leaves 5 ms before the planned end, which ends this double support first
-  const auto no_human_passive = [](config::RunConfig& c) { c.model.riener_edrich = model::HumanPassiveJoints::kNone; };
-  const gait::WalkResult on = basic_walk([&](config::RunConfig& c) {
-    no_human_passive(c);
+  const gait::WalkResult on = basic_walk([](config::RunConfig& c) {
+    without_human_passive(c);
     c.controller.qdmc.samples_start_at_heel_contact = true;
   }, 1.5);
-  const gait::WalkResult off = basic_walk(no_human_passive, 1.5);
+  const gait::WalkResult off = basic_walk(without_human_passive, 1.5);
   ASSERT_GE(on.steps.size(), 2u) << on.status << ": " << on.message;
   ASSERT_GE(off.steps.size(), 2u) << off.status << ": " << off.message;
   for (const gait::WalkResult* r : {&on, &off}) {
@@ -204,7 +205,7 @@ TEST(GaitWalk, SamplesStartAtTheHeelContactWhenAsked) {
 // whole ones (none of zero length).
 TEST(GaitWalk, SamplesFromTheHeelContactStayWholePastThePlannedDoubleSupport) {
   const gait::WalkResult r = basic_walk([](config::RunConfig& c) {
-    c.model.riener_edrich = model::HumanPassiveJoints::kNone;  // as the test above
+    without_human_passive(c);  // as the test above
     c.controller.qdmc.samples_start_at_heel_contact = true;
     c.controller.qdmc.double_support_ends_at_toe_off = true;
   }, 1.5);

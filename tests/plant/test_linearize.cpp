@@ -99,6 +99,35 @@ const char* name(Scenario s) {
   return "?";
 }
 
+// The rounding term of the bound below, before division by the step: one evaluation of q̈ is
+// good to ≈ ε·‖M⁻¹‖₂·‖f‖∞, with 10× headroom.
+double fd_rounding(const model::Model& m, const Point& p, const plant::Linearization& ad) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  const model::MatQd M = model::mass_matrix(m, p.x.head<kNq>());
+  const double Minv = 1.0 / Eigen::SelfAdjointEigenSolver<model::MatQd>(M).eigenvalues()[0];
+  const double fnorm = (M * ad.f.tail<kNq>()).cwiseAbs().maxCoeff();
+  return 10.0 * eps * Minv * fnorm;
+}
+
+// A by AD against A by central differences, column by column, within the bound below;
+// returns the worst error over its tolerance.
+double expect_state_columns_match(const Point& p, const plant::Linearization& ad, const plant::Linearization& fd,
+                                  double rounding, Scenario sc, int n) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double h_q = std::cbrt(eps), h_qd = 1e-4;
+  double worst = 0.0;
+  for (int k = 0; k < kNx; ++k) {
+    const double h = (k < kNq ? h_q : h_qd) * std::fmax(1.0, std::fabs(p.x[k]));
+    const double err = (ad.A.col(k) - fd.A.col(k)).cwiseAbs().maxCoeff();
+    const double tol = 1e-8 * ad.A.col(k).cwiseAbs().maxCoeff() + rounding / h;
+    EXPECT_LE(err, tol) << name(sc) << " state " << n << " column " << k << " (" << (k < kNq ? "q " : "q̇ ")
+                        << model::kCoordNames[k % kNq] << ")\nAD " << ad.A.col(k).transpose() << "\nFD "
+                        << fd.A.col(k).transpose();
+    worst = std::fmax(worst, err / tol);
+  }
+  return worst;
+}
+
 }  // namespace
 
 // AD against central differences, column by column. The FD error (steps in linearize.cpp):
@@ -114,8 +143,7 @@ const char* name(Scenario s) {
 TEST(LinearizeAutodiff, MatchesCentralDifferencesInAllContactModes) {
   const model::Model m = model::default_model();
   std::mt19937 rng(2024);
-  const double eps = std::numeric_limits<double>::epsilon();
-  const double h_q = std::cbrt(eps), h_qd = 1e-4, h_u = 1.0;
+  const double h_u = 1.0;
   for (Scenario sc : {Scenario::kStick, Scenario::kSlide, Scenario::kMixed, Scenario::kAir}) {
     double worst = 0.0;
     for (int n = 0; n < 10; ++n) {
@@ -124,19 +152,8 @@ TEST(LinearizeAutodiff, MatchesCentralDifferencesInAllContactModes) {
       plant::linearize(m, p.x, p.cs, p.in, ad);
       plant::linearize_fd(m, p.x, p.cs, p.in, fd);
       EXPECT_LE((ad.f - fd.f).cwiseAbs().maxCoeff(), 1e-12 * ad.f.cwiseAbs().maxCoeff());
-      const model::MatQd M = model::mass_matrix(m, p.x.head<kNq>());
-      const double Minv = 1.0 / Eigen::SelfAdjointEigenSolver<model::MatQd>(M).eigenvalues()[0];
-      const double fnorm = (M * ad.f.tail<kNq>()).cwiseAbs().maxCoeff();
-      const double rounding = 10.0 * eps * Minv * fnorm;  // divided by the step below
-      for (int k = 0; k < kNx; ++k) {
-        const double h = (k < kNq ? h_q : h_qd) * std::fmax(1.0, std::fabs(p.x[k]));
-        const double err = (ad.A.col(k) - fd.A.col(k)).cwiseAbs().maxCoeff();
-        const double tol = 1e-8 * ad.A.col(k).cwiseAbs().maxCoeff() + rounding / h;
-        EXPECT_LE(err, tol) << name(sc) << " state " << n << " column " << k << " (" << (k < kNq ? "q " : "q̇ ")
-                            << model::kCoordNames[k % kNq] << ")\nAD " << ad.A.col(k).transpose() << "\nFD "
-                            << fd.A.col(k).transpose();
-        worst = std::fmax(worst, err / tol);
-      }
+      const double rounding = fd_rounding(m, p, ad);  // divided by the step
+      worst = std::fmax(worst, expect_state_columns_match(p, ad, fd, rounding, sc, n));
       for (int j = 0; j < model::kNumJoints; ++j) {
         const double err = (ad.B.col(j) - fd.B.col(j)).cwiseAbs().maxCoeff();
         const double tol = 1e-8 * ad.B.col(j).cwiseAbs().maxCoeff() + rounding / h_u;
@@ -154,8 +171,6 @@ TEST(LinearizeAutodiff, MatchesCentralDifferencesWithRienerEdrichMoments) {
   model::Model m = model::default_model();
   m.riener_edrich = model::HumanPassiveJoints::kAll;
   std::mt19937 rng(2025);
-  const double eps = std::numeric_limits<double>::epsilon();
-  const double h_q = std::cbrt(eps), h_qd = 1e-4;
   for (Scenario sc : {Scenario::kStick, Scenario::kAir}) {
     for (int n = 0; n < 5; ++n) {
       const Point p = make_point(m, rng, sc);
@@ -167,15 +182,7 @@ TEST(LinearizeAutodiff, MatchesCentralDifferencesWithRienerEdrichMoments) {
       plant::linearize(m_off, p.x, p.cs, p.in, off);
       // the moments do show: their stiffness is tens of N m/rad against Table C1's 5–58
       EXPECT_GT((ad.A.leftCols<kNq>() - off.A.leftCols<kNq>()).cwiseAbs().maxCoeff(), 1.0) << name(sc);
-      const model::MatQd M = model::mass_matrix(m, p.x.head<kNq>());
-      const double Minv = 1.0 / Eigen::SelfAdjointEigenSolver<model::MatQd>(M).eigenvalues()[0];
-      const double rounding = 10.0 * eps * Minv * (M * ad.f.tail<kNq>()).cwiseAbs().maxCoeff();
-      for (int k = 0; k < kNx; ++k) {
-        const double h = (k < kNq ? h_q : h_qd) * std::fmax(1.0, std::fabs(p.x[k]));
-        const double err = (ad.A.col(k) - fd.A.col(k)).cwiseAbs().maxCoeff();
-        EXPECT_LE(err, 1e-8 * ad.A.col(k).cwiseAbs().maxCoeff() + rounding / h)
-            << name(sc) << " state " << n << " column " << k;
-      }
+      expect_state_columns_match(p, ad, fd, fd_rounding(m, p, ad), sc, n);
     }
   }
 }
