@@ -44,6 +44,11 @@ struct FootGeometry {
   Vec2d heel_local_m;  // heel contact point, relative to the ankle, foot frame
   Vec2d ball_local_m;  // ball (metatarsal head) contact point
   Vec2d toe_local_m;   // toe tip (drawing only)
+
+  // The contact point c (ContactPoint: a heel or a ball) in its foot's frame.
+  const Vec2d& contact_local_m(int c) const {
+    return (c == kHeelR || c == kHeelL) ? heel_local_m : ball_local_m;
+  }
 };
 
 struct BodyParams {

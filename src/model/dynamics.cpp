@@ -88,18 +88,14 @@ double angular_momentum_about_com(const Model& model, const VecQd& q, const VecQ
   return L;
 }
 
-static const Vec2d& contact_local(const BodyParams& b, int c) {
-  return (c == kHeelR || c == kHeelL) ? b.foot.heel_local_m : b.foot.ball_local_m;
-}
-
 Eigen::Vector2d contact_point_position(const Model& model, const VecQd& q, int c) {
   const auto k = kinematics(model.body, q);
-  return point_jacobian(model.body, k, VecQd::Zero().eval(), kContactSegment[c], contact_local(model.body, c)).p;
+  return point_jacobian(model.body, k, VecQd::Zero().eval(), kContactSegment[c], model.body.foot.contact_local_m(c)).p;
 }
 
 Eigen::Vector2d contact_point_velocity(const Model& model, const VecQd& q, const VecQd& qd, int c) {
   const auto k = kinematics(model.body, q);
-  return point_jacobian(model.body, k, qd, kContactSegment[c], contact_local(model.body, c)).v;
+  return point_jacobian(model.body, k, qd, kContactSegment[c], model.body.foot.contact_local_m(c)).v;
 }
 
 VecQd standing_posture(const Model& model, double clearance_m) {

@@ -170,8 +170,7 @@ inline void mass_and_forces(const Model& model, const VecQ<T>& q, const VecQ<T>&
     for (int c = 0; c < kNumContacts; ++c) {
       // a point in the air adds no force: its kinematics are needed only when recorded
       if (cs.mode[c] == ContactMode::kAir && !terms) continue;
-      const Vec2d& r = (c == kHeelR || c == kHeelL) ? b.foot.heel_local_m : b.foot.ball_local_m;
-      const PointJacobian<T> pj = point_jacobian(b, k, qd, kContactSegment[c], r);
+      const PointJacobian<T> pj = point_jacobian(b, k, qd, kContactSegment[c], b.foot.contact_local_m(c));
       const ContactForce<T> cf = contact_force(model.contact, model.ground, cs.mode[c], cs.anchor_x[c],
                                                cs.anchor_y[c], pj.p.x(), pj.p.y(), pj.v.x(), pj.v.y());
       if (terms) terms->contact[c] = cf;

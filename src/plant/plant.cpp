@@ -274,10 +274,6 @@ void Plant::bind(const model::ContactState& contact, const model::PlantInput& in
 }
 
 namespace {
-const model::Vec2d& contact_local(const model::BodyParams& b, int c) {
-  return (c == model::kHeelR || c == model::kHeelL) ? b.foot.heel_local_m : b.foot.ball_local_m;
-}
-
 struct PointState {
   Eigen::Vector2d p, v;
   model::ContactForce<double> f;
@@ -285,7 +281,7 @@ struct PointState {
 
 PointState point_state(const model::Model& m, const model::Kinematics<double>& k, const model::VecQd& qd,
                        const model::ContactState& cs, int c) {
-  const auto pj = model::point_jacobian(m.body, k, qd, model::kContactSegment[c], contact_local(m.body, c));
+  const auto pj = model::point_jacobian(m.body, k, qd, model::kContactSegment[c], m.body.foot.contact_local_m(c));
   PointState ps;
   ps.p = pj.p;
   ps.v = pj.v;
