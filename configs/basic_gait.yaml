@@ -37,7 +37,14 @@ controller:
   # level variant, against 121 and 121 at 1; 0.15 112, 0.1 40); 0.25 lies further from the
   # fall-off below 0.2, with a smaller stride-to-stride change (README "The stance hip's
   # λ"). The swing hip then does half its work, nearer the paper's nearly passive swing.
-  move_suppression: {hip: 1, knee: 1, ankle: 1, stance_hip: 0.25, push_off_hip: 0.3, push_off_knee: 0.3, push_off_ankle: 0.2}
+  # Session 24: the front hip 0.2 in double support (the back hip stays at 0.3), by the same
+  # reason: the front leg is the one that takes the body and bears it through the next
+  # swing, so its hip should hold the trunk, not the back hip that is to swing the leaving
+  # thigh forward. Of 0.3 (as the back hip; until session 24), 0.25, 0.2, 0.15 and 0.1 over
+  # the 169 starts, 0.2 walks the most (169 of 169; 167 in the rounding-level variant, against
+  # 157 and 156 at 0.3; 0.25 160, 0.15 167); on session 18's gait, without the human passive
+  # moments, it walked fewer (134 against 139; README "Our own additions re-screened").
+  move_suppression: {hip: 1, knee: 1, ankle: 1, stance_hip: 0.25, push_off_hip: 0.3, push_off_front_hip: 0.2, push_off_knee: 0.3, push_off_ankle: 0.2}
   torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
   # App. B re-run from the current CoM state at every swing sample: the swing's end follows
   # the body instead of a clock set at toe-off (the femur reference, from S, is unchanged)

@@ -31,7 +31,7 @@ controller:
   # 0.3: the paper's Table 2 has the back hip and knee doing half of the push-off's positive
   # work (17 + 17 of 71 J), which at λ = 1 never pays against the CoM-speed objective. The
   # stance hip's 0.25 in the swing phase: as configs/basic_gait.yaml (session 18).
-  move_suppression: {hip: 1, knee: 1, ankle: 1, stance_hip: 0.25, push_off_hip: 0.3, push_off_knee: 0.3, push_off_ankle: 0.2}
+  move_suppression: {hip: 1, knee: 1, ankle: 1, stance_hip: 0.25, push_off_hip: 0.3, push_off_front_hip: 0.2, push_off_knee: 0.3, push_off_ankle: 0.2}
   torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
   # App. B re-run from the current CoM state at every swing sample: the swing's end follows
   # the body instead of a clock set at toe-off (the femur reference, from S, is unchanged)
