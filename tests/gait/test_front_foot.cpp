@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "config/run_config.hpp"
 #include "gait/control_step.hpp"
 #include "gait/gait_spec.hpp"
 
@@ -28,6 +29,30 @@ TEST(GaitFrontFoot, MoveSuppressionOfTheFrontLegOnlyInDoubleSupport) {
   // the swing phase ignores it
   l = gait::move_suppression_of(c, false, model::kLeft);
   for (int j = 0; j < model::kNumJoints; ++j) EXPECT_EQ(l[j], 1.0);
+  // the front hip (the basic gait's since session 24), with the front ankle's still given
+  c.push_off_front_move_suppression[0] = 0.2;
+  l = gait::move_suppression_of(c, true, model::kRight);
+  EXPECT_EQ(l[model::joint_of(model::kRight, 0)], 0.2);
+  EXPECT_EQ(l[model::joint_of(model::kLeft, 0)], 0.3);  // the back hip keeps the push-off's λ
+  EXPECT_EQ(l[model::joint_of(model::kRight, 2)], 1.0);
+  EXPECT_EQ(l[model::joint_of(model::kRight, 1)], 0.3);
+}
+
+// configs/basic_gait.yaml's λ in double support reach the joints as its comment says: the
+// front hip 0.2, the back hip and both knees 0.3, the ankles 0.2 (README "The front hip holds
+// the trunk in double support").
+TEST(GaitFrontFoot, BasicGaitsFrontHipIsCheaperThanItsBackHipInDoubleSupport) {
+  const config::RunConfig rc = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
+  for (int front : {model::kLeft, model::kRight}) {
+    const int back = front == model::kLeft ? model::kRight : model::kLeft;
+    const auto l = gait::move_suppression_of(rc.controller.qdmc, true, front);
+    EXPECT_EQ(l[model::joint_of(front, 0)], 0.2) << front;
+    EXPECT_EQ(l[model::joint_of(back, 0)], 0.3) << front;
+    for (int side : {front, back}) {
+      EXPECT_EQ(l[model::joint_of(side, 1)], 0.3) << side;
+      EXPECT_EQ(l[model::joint_of(side, 2)], 0.2) << side;
+    }
+  }
 }
 
 TEST(GaitFrontFoot, RampedReferenceReachesItsValueAfterTheRampTime) {
