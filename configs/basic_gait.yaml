@@ -6,7 +6,7 @@
 #   build/biped simulate configs/basic_gait.yaml --json
 #
 # Status (see README "Walking"): from this start the controller walks all 10 cycles, as it
-# does from 157 of 169 starts (139 before session 23, 121 before session 18; 1.1-1.4 m/s x 12-18 deg,
+# does from all 169 starts (157 before session 24, 139 before session 23, 121 before session 18; 1.1-1.4 m/s x 12-18 deg,
 # scripts/walk_robustness.py; the closed loop is chaotic, so one walk is one sample). The start is session 4's walking start
 # (1.25 m/s x 15 deg, which the experiments keep) moved to 1.275 m/s in session 9: with the
 # thigh-rate objective 1.25 m/s walks in one of two rounding-level variants and falls after 7
