@@ -26,7 +26,8 @@ controller:
   # λ, Eq. 11b (not given by the paper). In double support the back leg's hip and knee get
   # 0.3: the paper's Table 2 has the back hip and knee doing half of the push-off's positive
   # work (17 + 17 of 71 J), which at λ = 1 never pays against the CoM-speed objective. The
-  # stance hip's 0.25 in the swing phase: as configs/basic_gait.yaml (session 18).
+  # stance hip's 0.25 in the swing phase and the front hip's 0.2 in double support: as
+  # configs/basic_gait.yaml (sessions 18 and 24).
   move_suppression: {hip: 1, knee: 1, ankle: 1, stance_hip: 0.25, push_off_hip: 0.3, push_off_front_hip: 0.2, push_off_knee: 0.3, push_off_ankle: 0.2}
   torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
   # App. B re-run from the current CoM state at every swing sample: the swing's end follows

@@ -40,10 +40,12 @@ controller:
   # Session 24: the front hip 0.2 in double support (the back hip stays at 0.3), by the same
   # reason: the front leg is the one that takes the body and bears it through the next
   # swing, so its hip should hold the trunk, not the back hip that is to swing the leaving
-  # thigh forward. Of 0.3 (as the back hip; until session 24), 0.25, 0.2, 0.15 and 0.1 over
-  # the 169 starts, 0.2 walks the most (169 of 169; 167 in the rounding-level variant, against
-  # 157 and 156 at 0.3; 0.25 160, 0.15 167); on session 18's gait, without the human passive
-  # moments, it walked fewer (134 against 139; README "Our own additions re-screened").
+  # thigh forward. Of 0.3 (as the back hip; until session 24), 0.25, 0.2, 0.15, 0.125, 0.1
+  # and 0.05 over the 169 starts, 0.2 walks the most (169 of 169; 167 in the rounding-level
+  # variant, against 157 and 156 at 0.3; 0.25 160, 0.15 167, 0.125 167, 0.1 160, 0.05 85; below
+  # 0.15 T shortens, to 0.42 s at 0.05, with more flights); on session 18's gait, without the
+  # human passive moments, it walked fewer (134 against 139; README "The front hip holds the
+  # trunk in double support").
   move_suppression: {hip: 1, knee: 1, ankle: 1, stance_hip: 0.25, push_off_hip: 0.3, push_off_front_hip: 0.2, push_off_knee: 0.3, push_off_ankle: 0.2}
   torque_limit: 250          # N m: a physiological bound, not the 60 N m experiment of 3.2.1
   # App. B re-run from the current CoM state at every swing sample: the swing's end follows
