@@ -61,16 +61,19 @@ with tempfile.TemporaryDirectory() as tmp:
     r = subprocess.run([sys.executable, script, "--log", log, "--joint", "elbow"], capture_output=True, text=True)
     assert r.returncode == 2 and "--joint" in r.stderr, r.stderr
 
-    # A real walk: one cycle of the basic gait, every joint; the stance hip's λ at 1 and no
-    # human passive moments (sessions 15-17's gait, where the last check below was measured: at
-    # the config's 0.25 a limit is active long enough in one of the four swings to part the
-    # QP's total from the split's by 19 N m, and with session 23's Riener & Edrich moments by
-    # 5.1 N m, which only says that a limit was active)
+    # A real walk: one cycle of the basic gait, every joint; the stance hip's λ at 1, no human
+    # passive moments and the front hip's λ in double support as the back hip's (sessions
+    # 15-17's gait, where the last check below was measured: at the config's 0.25 a limit is
+    # active long enough in one of the four swings to part the QP's total from the split's by
+    # 19 N m, and with session 23's Riener & Edrich moments by 5.1 N m, which only says that a
+    # limit was active)
     env = dict(os.environ, BIPED_DEBUG="3")
     r = subprocess.run([biped, "simulate", os.path.join(root, "configs", "basic_gait.yaml"), "-o",
                         os.path.join(tmp, "walk.h5"), "--set", "gait.cycles=1",
                         "--set", "controller.move_suppression.stance_hip=1",
-                        "--set", "physics.riener_edrich=none"], capture_output=True, text=True, env=env)
+                        "--set", "physics.riener_edrich=none",
+                        "--set", "controller.move_suppression.push_off_front_hip=0.3"],
+                       capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr[-2000:]
     with open(log, "w") as f:
         f.write(r.stderr)
