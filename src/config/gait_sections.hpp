@@ -139,6 +139,9 @@ void visit_gait(V& v, gait::GaitSpec& g, gait::LegDescriptors& both) {
           "heel-contact angle to flat by front_foot_flat_time (a straight reference); 0: off");
   v.field("front_foot_flat_time", g.front_foot_flat_time_s, Unit::kS, Range::positive(2),
           "time after heel contact at which that reference reaches flat (human foot flat ~0.1 s)");
+  v.field("front_foot_flat_after_ball_contact", g.front_foot_flat_after_ball_contact,
+          "true: that objective starts when the front ball first touches the ground after heel contact, "
+          "with the reference flat and no ramp (keeps the foot down rather than lowering it)");
   v.section("swing", g.swing, "the swing phase's objectives and limits (Table C2, left)");
   v.section("push_off", g.push_off, "the double-support (push-off) phase's objectives and limits (Table C2, right)");
 }

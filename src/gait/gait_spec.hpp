@@ -105,6 +105,13 @@ struct GaitSpec {
   // reach foot flat at ~8-12 % of the gait cycle (~0.1 s). 0 disables it.
   double front_foot_flat_weight = 0.0;
   double front_foot_flat_time_s = 0.1;
+  // true: that objective keeps the front foot down rather than lowering it. It starts when
+  // the front ball first touches the ground after heel contact (foot flat; till then the
+  // foot turns down about its heel by itself, as it does without the objective), with the
+  // reference flat from there on and no ramp. A ramp the foot runs ahead of asks for
+  // dorsiflexion: the QP then holds the forefoot up against the floor (README "The front
+  // foot kept down").
+  bool front_foot_flat_after_ball_contact = false;
   PhaseSpec swing;
   PhaseSpec push_off;
 };

@@ -125,6 +125,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
   double swing_thigh_ref_rad = 0.0;
   double speed_ref = 0.0;
   int right_contacts = 0;
+  bool front_ball_landed = false;  // since the last heel contact (front_foot_flat_after_ball_contact)
   Eigen::VectorXd u = Eigen::VectorXd::Zero(bp.num_inputs());
   const auto& act = bp.actuated_joints();
   for (std::size_t i = 0; i < act.size(); ++i) u[static_cast<int>(i)] = start.u_Nm[static_cast<std::size_t>(act[i])];
@@ -283,14 +284,16 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       add_objective(stance_foot_spec, std::atan(m.ground.slope), gait.stance_foot_flat_weight, false);
     if (phase != Phase::kSwing && gait.back_knee_flexion_at_toe_off_rad > 0.0)
       add_objective(back_knee_spec, gait.back_knee_flexion_at_toe_off_rad, gait.back_knee_weight, true);
-    if (phase != Phase::kSwing && gait.front_foot_flat_weight > 0.0 && !res.steps.empty()) {
-      // the front foot lowered from its heel-contact angle to flat by front_foot_flat_time_s
+    if (phase != Phase::kSwing && gait.front_foot_flat_weight > 0.0 && !res.steps.empty() &&
+        (!gait.front_foot_flat_after_ball_contact || front_ball_landed)) {
+      // the front foot lowered from its heel-contact angle to flat by front_foot_flat_time_s,
+      // or (front_foot_flat_after_ball_contact) kept flat from its ball's first touch-down
       const StepRecord& step = res.steps.back();
       const double flat = std::atan(m.ground.slope);
       const double phi_hc = step.x_at_contact[model::angle_coord(model::foot_of(stance))];
       const double left_s = gait.front_foot_flat_time_s - (st.s.t_s - step.t_heel_contact_s);
       add_objective(front_foot_spec, flat, gait.front_foot_flat_weight, false);
-      if (left_s > 0.0 && gait.front_foot_flat_time_s > 0.0) {
+      if (!gait.front_foot_flat_after_ball_contact && left_s > 0.0 && gait.front_foot_flat_time_s > 0.0) {
         p.objectives.back().ramp_from = flat + (phi_hc - flat) * left_s / gait.front_foot_flat_time_s;
         p.objectives.back().ramp_time_s = left_s;
       }
@@ -458,6 +461,7 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
         const int side = (x.point == model::kHeelL || x.point == model::kBallL) ? model::kLeft : model::kRight;
         const bool touches_down = x.from == ContactMode::kAir;
         const bool comes_to_rest = x.to == ContactMode::kStick;
+        if (phase != Phase::kSwing && x.point == model::ball_of(stance) && touches_down) front_ball_landed = true;
         if (phase == Phase::kSwing && side == swing && !heel_contact &&
             (touches_down || (ctrl.swing_ends_at_rest && comes_to_rest))) {
           // a touch-down ends the swing only in front of the stance foot: a toe that brushes
@@ -499,9 +503,12 @@ WalkResult walk(const model::Model& m, const GaitSpec& gait, const ControllerSpe
       // double-support control begins at heel contact (its planned duration counts from
       // here); the double support itself is measured from the landed foot's zero velocity
       std::swap(swing, stance);  // the landed leg is now in front
+      front_ball_landed = false;
       if (!begin_double_support()) break;
       stuck = true;
     }
+    if (phase != Phase::kSwing && st.s.contact.mode[model::ball_of(stance)] != ContactMode::kAir)
+      front_ball_landed = true;  // the front foot flat (front_foot_flat_after_ball_contact)
     if (phase == Phase::kDoubleSupport && res.steps.back().t_stick_s == 0.0 && foot_sticks(st.s, stance))
       res.steps.back().t_stick_s = st.s.t_s;
     if (!stuck && phase == Phase::kDoubleSupport) {

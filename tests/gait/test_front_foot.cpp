@@ -7,6 +7,8 @@
 #include "config/run_config.hpp"
 #include "gait/control_step.hpp"
 #include "gait/gait_spec.hpp"
+#include "gait/walker.hpp"
+#include "model/types.hpp"
 
 namespace biped {
 namespace {
@@ -65,6 +67,46 @@ TEST(GaitFrontFoot, RampedReferenceReachesItsValueAfterTheRampTime) {
   EXPECT_NEAR(gait::ramp_reference(so, 2, 0.03), 0.2, 1e-12);
   EXPECT_NEAR(gait::ramp_reference(so, 3, 0.03), 0.0, 1e-12);
   EXPECT_EQ(gait::ramp_reference(so, 10, 0.03), 0.0);  // flat after the ramp
+}
+
+
+// front_foot_flat_after_ball_contact: the objective starts only when the front ball first
+// touches the ground after the heel contact. Up to that touch-down the walk is the walk
+// without the objective, input for input; after it the objective acts (the torques differ).
+TEST(GaitFrontFoot, FootKeptFlatOnlyFromTheBallsTouchDown) {
+  config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/basic_gait.yaml");
+  gait::WalkSettings ws;
+  ws.max_duration_s = 0.7;  // the first swing and its double support
+  c.gait.front_foot_flat_weight = 0.0;
+  const gait::WalkResult off = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+  c.gait.front_foot_flat_weight = 100.0;
+  c.gait.front_foot_flat_after_ball_contact = true;
+  const gait::WalkResult on = gait::walk(c.model, c.gait, c.controller.qdmc, c.integrator, c.initial.walking, ws);
+  ASSERT_FALSE(off.steps.empty());
+  const gait::StepRecord& s = off.steps.front();
+  ASSERT_GT(s.t_heel_contact_s, 0.0) << off.status << ": " << off.message;
+  const int front_ball = model::ball_of(s.swing_side);
+  double t_ball = 0.0;
+  for (const auto& e : off.trajectory.events)
+    if (e.t_s > s.t_heel_contact_s && e.point == front_ball && e.from == model::ContactMode::kAir) {
+      t_ball = e.t_s;
+      break;
+    }
+  ASSERT_GT(t_ball, s.t_heel_contact_s) << "the front ball never touched down";
+  ASSERT_LT(t_ball, s.t_heel_contact_s + 0.15);
+  const auto& to = off.trajectory;
+  const auto& tn = on.trajectory;
+  const std::size_t n = std::min(to.size(), tn.size());
+  bool differs_after = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(to.time_s[i], tn.time_s[i]);
+    if (to.time_s[i] <= t_ball) {
+      for (int j = 0; j < model::kNumJoints; ++j) ASSERT_EQ(to.u_Nm[i][j], tn.u_Nm[i][j]) << to.time_s[i];
+    } else {
+      for (int j = 0; j < model::kNumJoints; ++j) differs_after = differs_after || to.u_Nm[i][j] != tn.u_Nm[i][j];
+    }
+  }
+  EXPECT_TRUE(differs_after);
 }
 
 }  // namespace
