@@ -346,6 +346,7 @@ gait:
   swing_ankle_weight: 0              # γ per rad; not in Table C2: swing ankle at heel contact (0: off)
   front_foot_flat_weight: 0          # γ per rad; not in Table C2: front foot lowered to flat in double support (0: off)
   front_foot_flat_time: 0.1          # s after heel contact: that reference reaches flat (human foot flat ~0.1 s)
+  front_foot_flat_after_ball_contact: false  # true: that objective from the front ball's touch-down, flat, no ramp
   # Table C2: the objectives of each phase. output: a name from gait/outputs.hpp (trunk_angle,
   # com_velocity_x, <leg>_<what> with leg swing/stance/front/back/right/left); reference: in
   # the output's unit (deg for angles, m/s, N, m), or `reconstructed` (App. B: the swing femur
