@@ -6,7 +6,7 @@
 #   build/biped simulate configs/basic_gait.yaml --json
 #
 # Status (see README "Walking"): from this start the controller walks all 10 cycles, as it
-# does from all 169 starts (157 before session 24, 139 before session 23, 121 before session 18; 1.1-1.4 m/s x 12-18 deg,
+# does from all 169 starts (also with session 25's front foot lowered to flat; 157 before session 24, 139 before session 23, 121 before session 18; 1.1-1.4 m/s x 12-18 deg,
 # scripts/walk_robustness.py; the closed loop is chaotic, so one walk is one sample). The start is session 4's walking start
 # (1.25 m/s x 15 deg, which the experiments keep) moved to 1.275 m/s in session 9: with the
 # thigh-rate objective 1.25 m/s walks in one of two rounding-level variants and falls after 7
@@ -102,6 +102,19 @@ gait:
   back_knee_weight: 100              # γ per rad
   stance_foot_flat_weight: 0         # γ per rad: off since session 4 (README "Walking")
   swing_ankle_weight: 1000           # γ per rad (reference: swing_ankle_at_contact, 0°)
+  # Session 25 (README "The front foot lowered to flat"), not in Table C2: the front foot
+  # lowered in double support from its heel-contact angle to flat along a straight reference
+  # that reaches flat 0.1 s after heel contact (human foot flat at ~0.1 s, by eccentric
+  # tibialis anterior work), a continuous objective. Without it the ball slaps down at -213
+  # deg/s (1.8 kN), in 7 of 19 double supports it lifts off again, and those swings start
+  # with the stance foot on its heel: the step-to-step scatter of T (sd 0.034 s). With it the
+  # ball lands at -122 deg/s (0.9 kN) and stays, T's sd is 0.004 s, and the stride map has
+  # all multipliers inside the unit circle at three of six toe-offs (none before). Of γ 30,
+  # 40, 50, 75, 100 and 200 over the 169 starts (167, 168, 169, 163, 115, 0 walk), 50 walks
+  # the most, in both rounding-level variants (169 and 169, against 169 and 167 without it),
+  # with no flights; T is unchanged (0.546 s), E_m 5.5 % lower.
+  front_foot_flat_weight: 50         # γ per rad
+  front_foot_flat_time: 0.1          # s after heel contact
   # Table C2's push-off objectives and two more, not in the paper: (1) the CoM's velocity along
   # the front leg (from its ankle) held at 0 through double support, at the weight of Table
   # C2's push-off objectives. App. B plans the swing as the CoM on a circle about that ankle;

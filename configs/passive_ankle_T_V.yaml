@@ -69,6 +69,8 @@ gait:
   back_knee_weight: 100              # γ per rad
   stance_foot_flat_weight: 0         # γ per rad: off since session 4 (README "Walking")
   swing_ankle_weight: 1000           # γ per rad (reference: swing_ankle_at_contact, 0°; session 15)
+  front_foot_flat_weight: 50         # γ per rad: the front foot lowered to flat in double support,
+  front_foot_flat_time: 0.1          # s: as configs/basic_gait.yaml (session 25)
   push_off:                          # as configs/basic_gait.yaml: Table C2 + the radial velocity + the back thigh rate
     objectives:
       - {output: com_velocity_x, reference: reconstructed, weight: 100, type: end_point}

@@ -117,6 +117,7 @@ TEST(GaitWalk, RelaxedStanceAnkleRestartsFromZeroAtToeOff) {
           c.controller.qdmc.relax_stance_ankle_at_toe_off = on;
           c.gait.stance_foot_flat_weight = 100.0;  // where the push-off leaves a large ankle torque
           without_human_passive(c);  // the model it was measured on
+          c.gait.front_foot_flat_weight = 0.0;  // and the double support (before session 25)
         },
         0.75);
   };
@@ -376,6 +377,7 @@ TEST(GaitWalk, TorqueWeightOnTheStanceAnkleLetsItsTorqueDecay) {
 TEST(GaitWalk, SwingWithoutReachableContactGoesOnOnThePreviousPlan) {
   config::RunConfig c = config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/uphill_r02_upright.yaml");
   EXPECT_TRUE(c.controller.qdmc.swing_without_reachable_contact);
+  c.gait.front_foot_flat_weight = 0.0;  // the double support it was measured on (before session 25)
   c.controller.qdmc.swing_without_reachable_contact = false;
   const gait::WalkResult stop = walk_for(c, 4.0);
   ASSERT_EQ(stop.status, "fell");

@@ -62,7 +62,8 @@ with tempfile.TemporaryDirectory() as tmp:
     assert r.returncode == 2 and "--joint" in r.stderr, r.stderr
 
     # A real walk: one cycle of the basic gait, every joint; the stance hip's λ at 1, no human
-    # passive moments and the front hip's λ in double support as the back hip's (sessions
+    # passive moments, the front hip's λ in double support as the back hip's and the front foot
+    # left to fall flat by itself (sessions
     # 15-17's gait, where the last check below was measured: at the config's 0.25 a limit is
     # active long enough in one of the four swings to part the QP's total from the split's by
     # 19 N m, and with session 23's Riener & Edrich moments by 5.1 N m, which only says that a
@@ -72,7 +73,8 @@ with tempfile.TemporaryDirectory() as tmp:
                         os.path.join(tmp, "walk.h5"), "--set", "gait.cycles=1",
                         "--set", "controller.move_suppression.stance_hip=1",
                         "--set", "physics.riener_edrich=none",
-                        "--set", "controller.move_suppression.push_off_front_hip=0.3"],
+                        "--set", "controller.move_suppression.push_off_front_hip=0.3",
+                        "--set", "gait.front_foot_flat_weight=0"],
                        capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr[-2000:]
     with open(log, "w") as f:
