@@ -102,15 +102,17 @@ struct GaitSpec {
   // the linearization sees a plantarflexing front ankle as pushing the shank forward: the
   // foot slaps down onto its ball within 50 ms and the CoM speed drops by a third (README
   // "Walking"). Humans lower the foot with eccentric dorsiflexor (tibialis anterior) work and
-  // reach foot flat at ~8-12 % of the gait cycle (~0.1 s). 0 disables it.
+  // reach foot flat at ~8-12 % of the gait cycle (~0.1 s). 0 disables it; the basic gait
+  // and the experiments use γ 50 since session 25 (README "The front foot lowered to flat").
   double front_foot_flat_weight = 0.0;
   double front_foot_flat_time_s = 0.1;
   // true: that objective keeps the front foot down rather than lowering it. It starts when
   // the front ball first touches the ground after heel contact (foot flat; till then the
   // foot turns down about its heel by itself, as it does without the objective), with the
   // reference flat from there on and no ramp. A ramp the foot runs ahead of asks for
-  // dorsiflexion: the QP then holds the forefoot up against the floor (README "The front
-  // foot kept down").
+  // dorsiflexion: the QP then holds the forefoot up against the floor. Measured, not used:
+  // the ramp's braking of the foot's fall is what steadies the gait (README "The front foot
+  // lowered to flat").
   bool front_foot_flat_after_ball_contact = false;
   PhaseSpec swing;
   PhaseSpec push_off;
