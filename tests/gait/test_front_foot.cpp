@@ -1,5 +1,6 @@
-// The double-support options for the front foot (README "Walking", the ball slap): the front
-// leg's own move suppression and the ramped reference of the front-foot-flat objective.
+// The double-support options for the front foot (README "Walking", the ball slap; "The front
+// foot lowered to flat"): the front leg's own move suppression, the ramped reference of the
+// front-foot-flat objective, and that objective started at the front ball's touch-down.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,6 +58,20 @@ TEST(GaitFrontFoot, BasicGaitsFrontHipIsCheaperThanItsBackHipInDoubleSupport) {
   }
 }
 
+// Session 25: the basic gait and every experiment lower the front foot to flat in double
+// support alike (README "The front foot lowered to flat"): γ 50 per rad, flat 0.1 s after the
+// heel contact, along the ramp from heel contact.
+TEST(GaitFrontFoot, BasicGaitAndExperimentsLowerTheFrontFootAlike) {
+  for (const char* name : {"basic_gait", "torque_limits_60", "passive_ankle", "passive_ankle_T_V", "passive_knee_ankle",
+                           "uphill_r01_shank", "uphill_r02_trunk10", "uphill_r02_upright", "asymmetric"}) {
+    const config::RunConfig rc =
+        config::load_run_config(std::string(BIPED_SOURCE_DIR) + "/configs/" + name + ".yaml");
+    EXPECT_EQ(rc.gait.front_foot_flat_weight, 50.0) << name;
+    EXPECT_EQ(rc.gait.front_foot_flat_time_s, 0.1) << name;
+    EXPECT_FALSE(rc.gait.front_foot_flat_after_ball_contact) << name;
+  }
+}
+
 TEST(GaitFrontFoot, RampedReferenceReachesItsValueAfterTheRampTime) {
   gait::SampleObjective so;
   so.reference = 0.0;
@@ -68,7 +83,6 @@ TEST(GaitFrontFoot, RampedReferenceReachesItsValueAfterTheRampTime) {
   EXPECT_NEAR(gait::ramp_reference(so, 3, 0.03), 0.0, 1e-12);
   EXPECT_EQ(gait::ramp_reference(so, 10, 0.03), 0.0);  // flat after the ramp
 }
-
 
 // front_foot_flat_after_ball_contact: the objective starts only when the front ball first
 // touches the ground after the heel contact. Up to that touch-down the walk is the walk
