@@ -63,11 +63,10 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # A real walk: one cycle of the basic gait, every joint; the stance hip's λ at 1, no human
     # passive moments, the front hip's λ in double support as the back hip's and the front foot
-    # left to fall flat by itself (sessions
-    # 15-17's gait, where the last check below was measured: at the config's 0.25 a limit is
-    # active long enough in one of the four swings to part the QP's total from the split's by
-    # 19 N m, and with session 23's Riener & Edrich moments by 5.1 N m, which only says that a
-    # limit was active)
+    # left to fall flat by itself (sessions 15-17's gait, where the last check below was
+    # measured: at the config's 0.25 a limit is active long enough in one of the four swings to
+    # part the QP's total from the split's by 19 N m, and with session 23's Riener & Edrich
+    # moments by 5.1 N m, which only says that a limit was active)
     env = dict(os.environ, BIPED_DEBUG="3")
     r = subprocess.run([biped, "simulate", os.path.join(root, "configs", "basic_gait.yaml"), "-o",
                         os.path.join(tmp, "walk.h5"), "--set", "gait.cycles=1",
